@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.20)
+project(flatflight VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FLATFLIGHT_WERROR "Treat warnings as errors" OFF)
+option(FLATFLIGHT_BUILD_TESTS "Build the tests" ON)
+option(FLATFLIGHT_BUILD_BENCH "Build the benchmarks" ON)
+option(FLATFLIGHT_BUILD_APPS "Build the command-line tool" ON)
+option(FLATFLIGHT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+set(FLATFLIGHT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  -Wno-restrict)  # GCC 12 false positives on std::string concatenation (GCC PR105329)
+if(FLATFLIGHT_WERROR)
+  list(APPEND FLATFLIGHT_WARNINGS -Werror)
+endif()
+if(FLATFLIGHT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# One library; each module is a folder under src/ and include/flatflight/.
+file(GLOB_RECURSE FLATFLIGHT_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(flatflight ${FLATFLIGHT_SOURCES})
+add_library(flatflight::flatflight ALIAS flatflight)
+target_include_directories(flatflight PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(flatflight PUBLIC cxx_std_20)
+target_link_libraries(flatflight PUBLIC Eigen3::Eigen Threads::Threads
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+target_compile_options(flatflight PRIVATE ${FLATFLIGHT_WARNINGS})
+set_target_properties(flatflight PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME flatflight)
+
+if(FLATFLIGHT_BUILD_APPS)
+  file(GLOB FLATFLIGHT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/flatflight/*.cpp)
+  add_executable(flatflight_cli ${FLATFLIGHT_APP_SOURCES})
+  set_target_properties(flatflight_cli PROPERTIES OUTPUT_NAME flatflight)
+  target_link_libraries(flatflight_cli PRIVATE flatflight yaml-cpp nlohmann_json::nlohmann_json)
+  target_compile_options(flatflight_cli PRIVATE ${FLATFLIGHT_WARNINGS})
+  install(TARGETS flatflight_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+# Install and package config: find_package(flatflight CONFIG REQUIRED) downstream.
+include(CMakePackageConfigHelpers)
+install(TARGETS flatflight EXPORT flatflightTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/flatflight DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT flatflightTargets NAMESPACE flatflight:: FILE flatflightTargets.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flatflight)
+configure_package_config_file(cmake/flatflightConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/flatflightConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flatflight)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/flatflightConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/flatflightConfig.cmake
+  ${PROJECT_BINARY_DIR}/flatflightConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flatflight)
+
+if(FLATFLIGHT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FLATFLIGHT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

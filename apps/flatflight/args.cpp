@@ -1,0 +1,117 @@
+#include "args.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+namespace flatflight::cli {
+
+double parse_number(const std::string& text, const std::string& what) {
+  if (text.empty()) throw UsageError(what + ": expected a number, got an empty value");
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || errno == ERANGE) {
+    throw UsageError(what + ": expected a number, got '" + text + "'");
+  }
+  if (!std::isfinite(v)) throw UsageError(what + ": must be finite, got '" + text + "'");
+  return v;
+}
+
+Args::Args(const std::vector<std::string>& argv, const std::vector<OptionSpec>& specs) {
+  for (std::size_t i = 0; i < argv.size(); ++i) {
+    const std::string& a = argv[i];
+    if (a == "--help" || a == "-h") {
+      help_ = true;
+      return;
+    }
+    if (a.rfind("--", 0) != 0 || a.size() == 2) {
+      positionals_.push_back(a);
+      continue;
+    }
+    std::string name = a.substr(2), value;
+    bool inline_value = false;
+    if (const auto eq = name.find('='); eq != std::string::npos) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+      inline_value = true;
+    }
+    const OptionSpec* spec = nullptr;
+    for (const auto& s : specs) {
+      if (s.name == name) spec = &s;
+    }
+    if (!spec) throw UsageError("unknown option --" + name + " (see --help)");
+    if (spec->takes_value) {
+      if (!inline_value) {
+        if (i + 1 >= argv.size()) throw UsageError("--" + name + " needs a value");
+        value = argv[++i];
+      }
+    } else if (inline_value) {
+      throw UsageError("--" + name + " takes no value");
+    }
+    if (values_.count(name)) throw UsageError("--" + name + " given twice");
+    values_[name] = value;
+  }
+}
+
+std::string Args::string(const std::string& name) const {
+  const auto it = values_.find(name);
+  if (it == values_.end()) throw UsageError("missing required option --" + name);
+  return it->second;
+}
+
+std::string Args::string_or(const std::string& name, const std::string& fallback) const {
+  const auto it = values_.find(name);
+  return it == values_.end() ? fallback : it->second;
+}
+
+double Args::number(const std::string& name) const {
+  return parse_number(string(name), "--" + name);
+}
+
+double Args::number_or(const std::string& name, double fallback) const {
+  return has(name) ? number(name) : fallback;
+}
+
+long Args::integer_or(const std::string& name, long fallback) const {
+  if (!has(name)) return fallback;
+  const std::string text = string(name);
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE) {
+    throw UsageError("--" + name + ": expected an integer, got '" + text + "'");
+  }
+  return v;
+}
+
+std::vector<double> Args::numbers(const std::string& name, int count) const {
+  const std::string text = string(name);
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  int index = 0;
+  while (std::getline(ss, item, ',')) {
+    out.push_back(parse_number(item, "--" + name + " item " + std::to_string(++index)));
+  }
+  if (!text.empty() && text.back() == ',') {
+    throw UsageError("--" + name + ": trailing comma in '" + text + "'");
+  }
+  if (out.empty()) throw UsageError("--" + name + ": expected a comma-separated list of numbers");
+  if (count >= 0 && static_cast<int>(out.size()) != count) {
+    throw UsageError("--" + name + ": expected " + std::to_string(count) + " numbers, got " +
+                     std::to_string(out.size()));
+  }
+  return out;
+}
+
+std::string format_help(const std::string& usage, const std::string& summary,
+                        const std::vector<OptionSpec>& specs) {
+  std::string out = "Usage: " + usage + "\n\n" + summary + "\n\nOptions:\n";
+  for (const auto& s : specs) out += "  " + s.help + "\n";
+  out += "  --help             show this help\n";
+  return out;
+}
+
+}  // namespace flatflight::cli

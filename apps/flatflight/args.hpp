@@ -1,0 +1,53 @@
+#pragma once
+// A small, strict command-line parser shared by the subcommands: "--name value",
+// "--name=value", boolean "--flag", and positionals. Unknown options, missing values and
+// malformed numbers are UsageErrors whose message names the option.
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace flatflight::cli {
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct OptionSpec {
+  std::string name;        // without the leading "--"
+  bool takes_value = true;
+  std::string help;        // "--name VALUE  what it does"
+};
+
+class Args {
+ public:
+  // Throws UsageError. "--help" / "-h" set help_requested() and stop parsing.
+  Args(const std::vector<std::string>& argv, const std::vector<OptionSpec>& specs);
+
+  bool help_requested() const { return help_; }
+  bool has(const std::string& name) const { return values_.count(name) != 0; }
+  const std::vector<std::string>& positionals() const { return positionals_; }
+
+  std::string string(const std::string& name) const;  // required
+  std::string string_or(const std::string& name, const std::string& fallback) const;
+  double number(const std::string& name) const;        // required, finite
+  double number_or(const std::string& name, double fallback) const;
+  long integer_or(const std::string& name, long fallback) const;
+  // A comma-separated list of finite numbers; `count` < 0 accepts any length >= 1.
+  std::vector<double> numbers(const std::string& name, int count = -1) const;
+
+ private:
+  std::map<std::string, std::string> values_;
+  std::vector<std::string> positionals_;
+  bool help_ = false;
+};
+
+// Parses a finite double; the message names `what` on failure.
+double parse_number(const std::string& text, const std::string& what);
+
+// "Usage: ..." text with one line per option.
+std::string format_help(const std::string& usage, const std::string& summary,
+                        const std::vector<OptionSpec>& specs);
+
+}  // namespace flatflight::cli

@@ -1,0 +1,11 @@
+// Placeholder until its issue lands; replaced by the real subcommand.
+#include <cstdio>
+
+#include "commands.hpp"
+
+namespace flatflight::cli {
+int cmd_plan(const Arguments&) {
+  std::fprintf(stderr, "flatflight plan: error: not built yet\n");
+  return 1;
+}
+}  // namespace flatflight::cli

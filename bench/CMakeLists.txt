@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED)
+file(GLOB FLATFLIGHT_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(flatflight_bench ${FLATFLIGHT_BENCH_SOURCES})
+target_link_libraries(flatflight_bench PRIVATE flatflight benchmark::benchmark benchmark::benchmark_main)
+target_compile_options(flatflight_bench PRIVATE ${FLATFLIGHT_WARNINGS})

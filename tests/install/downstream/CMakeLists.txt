@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.20)
+project(flatflight_downstream LANGUAGES CXX)
+find_package(flatflight CONFIG REQUIRED)
+add_executable(downstream main.cpp)
+target_link_libraries(downstream PRIVATE flatflight::flatflight)
