@@ -1,5 +1,111 @@
+// flatflight sim: open-loop simulation with rotor speeds held, for checking the physics
+// against other simulators.
+#include <cmath>
 #include <cstdio>
+#include <string>
+
+#include "args.hpp"
 #include "commands.hpp"
+#include "flatflight/io/log_csv.hpp"
+#include "flatflight/math/so3.hpp"
+#include "flatflight/model/presets.hpp"
+#include "flatflight/sim/simulator.hpp"
+
 namespace flatflight::cli {
-int cmd_sim(const Arguments&) { return 1; }
+namespace {
+
+const std::vector<OptionSpec> kSpecs = {
+    {"vehicle", true, "--vehicle PRESET          crazyflie, hummingbird, plus or pico"},
+    {"rotor-speeds", true, "--rotor-speeds W1,...,WN  rad/s, held for the whole run"},
+    {"initial-velocity", true, "--initial-velocity VX,VY,VZ  m/s, world frame (default 0,0,0)"},
+    {"initial-omega", true, "--initial-omega WX,WY,WZ  rad/s, body frame (default 0,0,0)"},
+    {"duration", true, "--duration S             seconds to simulate"},
+    {"rate", true, "--rate HZ                 log rate (default 100)"},
+    {"physics-dt", true, "--physics-dt S           RK4 step (default 1e-4)"},
+    {"out", true, "--out LOG.csv             where to write the log (atomically)"},
+};
+
+Eigen::Vector3d vector3(const Args& args, const std::string& name) {
+  if (!args.has(name)) return Eigen::Vector3d::Zero();
+  const auto v = args.numbers(name, 3);
+  return {v[0], v[1], v[2]};
 }
+
+}  // namespace
+
+int cmd_sim(const Arguments& argv) {
+  const Args args(argv, kSpecs);
+  if (args.help_requested()) {
+    std::printf("%s", format_help("flatflight sim --vehicle PRESET --rotor-speeds W1,...,WN "
+                                  "--duration S --out LOG.csv [options]",
+                                  "Open loop: the vehicle starts level at the origin with its "
+                                  "rotors already spinning at the given speeds, held there.",
+                                  kSpecs)
+                          .c_str());
+    return 0;
+  }
+  if (!args.positionals().empty()) {
+    throw UsageError("unexpected argument '" + args.positionals().front() + "'");
+  }
+  const model::Vehicle vehicle = model::preset(args.string("vehicle"));
+  const std::vector<double> speeds = args.numbers("rotor-speeds");
+  if (static_cast<int>(speeds.size()) != vehicle.rotor_count()) {
+    throw UsageError("--rotor-speeds: the " + vehicle.name() + " has " +
+                     std::to_string(vehicle.rotor_count()) + " rotors, got " +
+                     std::to_string(speeds.size()) + " speeds");
+  }
+  model::RotorVector w(vehicle.rotor_count());
+  for (int i = 0; i < vehicle.rotor_count(); ++i) {
+    const model::Rotor& r = vehicle.rotor(i);
+    const double v = speeds[static_cast<std::size_t>(i)];
+    if (v < r.min_speed || v > r.max_speed) {
+      throw UsageError("--rotor-speeds item " + std::to_string(i + 1) + ": " + std::to_string(v) +
+                       " rad/s is outside the " + vehicle.name() + "'s range [" +
+                       std::to_string(r.min_speed) + ", " + std::to_string(r.max_speed) + "]");
+    }
+    w[i] = v;
+  }
+  const double duration = args.number("duration");
+  if (!(duration > 0.0)) throw UsageError("--duration: must be positive");
+  const double rate = args.number_or("rate", 100.0);
+  if (!(rate > 0.0)) throw UsageError("--rate: must be positive");
+  const double physics_dt = args.number_or("physics-dt", 1e-4);
+  if (!(physics_dt > 0.0) || physics_dt > duration) {
+    throw UsageError("--physics-dt: must be positive and at most the duration");
+  }
+  const std::string out = args.string("out");
+
+  model::State initial;
+  initial.velocity = vector3(args, "initial-velocity");
+  initial.omega_B = vector3(args, "initial-omega");
+  initial.rotor_speeds = w;
+  std::vector<sim::Agent> agents;
+  agents.push_back(sim::Agent{vehicle, initial, sim::hold_rotor_speeds(w),
+                              1.0 / physics_dt, {}, {}, {}});
+  sim::Options options;
+  options.duration = duration;
+  options.physics_dt = physics_dt;
+  options.log_rate = rate;
+  const sim::Result result = sim::simulate(agents, options);
+  io::write_log_csv(out, result.logs[0]);
+
+  const model::State& s = result.final_states[0];
+  const double angle = math::rotation_angle(s.R_WB);
+  std::printf("flatflight sim: %s open loop, %.4g s, physics step %.3g s\n", vehicle.name().c_str(),
+              duration, physics_dt);
+  std::printf("  final position  [%.6g, %.6g, %.6g] m\n", s.position.x(), s.position.y(),
+              s.position.z());
+  std::printf("  final velocity  [%.6g, %.6g, %.6g] m/s\n", s.velocity.x(), s.velocity.y(),
+              s.velocity.z());
+  std::printf("  final attitude  %.6g rad from level, body rates [%.6g, %.6g, %.6g] rad/s\n",
+              angle, s.omega_B.x(), s.omega_B.y(), s.omega_B.z());
+  std::printf("  log: %s (%zu samples)\n", out.c_str(), result.logs[0].samples.size());
+  if (result.diverged) {
+    std::fprintf(stderr, "flatflight sim: error: %s (log kept up to then)\n",
+                 result.message.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace flatflight::cli

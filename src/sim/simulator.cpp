@@ -1,0 +1,177 @@
+#include "flatflight/sim/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "flatflight/error.hpp"
+
+namespace flatflight::sim {
+namespace {
+
+long whole_steps(double period, double dt, const std::string& field) {
+  const double ratio = period / dt;
+  const double rounded = std::round(ratio);
+  if (rounded < 1.0 || std::abs(ratio - rounded) > 1e-9 * std::max(1.0, ratio)) {
+    std::ostringstream ss;
+    ss << "period " << period << " s is not a whole number of physics steps of " << dt << " s";
+    throw InputError(field, ss.str());
+  }
+  return static_cast<long>(rounded);
+}
+
+// Empty string when the state is fine, else what is wrong with it.
+std::string divergence_reason(const model::State& s, const Options& o) {
+  const bool finite = s.position.allFinite() && s.velocity.allFinite() && s.R_WB.allFinite() &&
+                      s.omega_B.allFinite() && s.rotor_speeds.allFinite();
+  std::ostringstream ss;
+  if (!finite) {
+    ss << "the state is not finite (NaN or infinity)";
+  } else if (s.position.norm() > o.max_position) {
+    ss << "|position| = " << s.position.norm() << " m exceeds " << o.max_position << " m";
+  } else if (s.velocity.norm() > o.max_speed) {
+    ss << "|velocity| = " << s.velocity.norm() << " m/s exceeds " << o.max_speed << " m/s";
+  } else if (s.omega_B.norm() > o.max_body_rate) {
+    ss << "|omega| = " << s.omega_B.norm() << " rad/s exceeds " << o.max_body_rate << " rad/s";
+  }
+  return ss.str();
+}
+
+struct Running {
+  model::Integrator integrator;
+  model::State state;
+  model::Command command;
+  model::RotorSpeedCommand setpoints;
+  long steps_per_control;
+};
+
+}  // namespace
+
+ControlLaw hold_rotor_speeds(const model::RotorVector& speeds) {
+  return [speeds](double, const model::State&) { return model::Command::speeds(speeds); };
+}
+
+Result simulate(std::vector<Agent>& agents, const Options& o) {
+  require_finite(o.duration, "duration");
+  require_finite(o.physics_dt, "physics_dt");
+  require_finite(o.log_rate, "log_rate");
+  if (!(o.duration > 0.0)) throw InputError("duration", "must be positive");
+  if (!(o.physics_dt > 0.0)) throw InputError("physics_dt", "must be positive");
+  if (o.log_rate < 0.0) throw InputError("log_rate", "must not be negative");
+  if (agents.empty()) throw InputError("agents", "at least one vehicle is needed");
+
+  const double dt = o.physics_dt;
+  const long steps = std::max(1L, std::lround(o.duration / dt));
+  const long log_every =
+      o.log_rate > 0.0 ? std::max(1L, std::lround(1.0 / (o.log_rate * dt))) : 0L;
+
+  std::vector<Running> run;
+  run.reserve(agents.size());
+  Result result;
+  result.logs.resize(agents.size());
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    Agent& a = agents[i];
+    const std::string field = "agents[" + std::to_string(i) + "]";
+    require_finite(a.control_rate, field + ".control_rate");
+    if (!(a.control_rate > 0.0)) throw InputError(field + ".control_rate", "must be positive");
+    if (!a.control) throw InputError(field + ".control", "no control law given");
+    if (a.initial.rotor_speeds.size() != a.vehicle.rotor_count()) {
+      throw InputError(field + ".initial.rotor_speeds",
+                       "has " + std::to_string(a.initial.rotor_speeds.size()) +
+                           " entries for a vehicle with " +
+                           std::to_string(a.vehicle.rotor_count()) + " rotors");
+    }
+    run.push_back(Running{model::Integrator(a.vehicle, dt), a.initial, {}, {},
+                          whole_steps(1.0 / a.control_rate, dt, field + ".control_rate")});
+    Log& log = result.logs[i];
+    log.vehicle_name = a.vehicle.name();
+    log.rotor_count = a.vehicle.rotor_count();
+    log.diagnostic_names = a.diagnostic_names;
+    if (log_every > 0) log.samples.reserve(static_cast<std::size_t>(steps / log_every + 2));
+  }
+  std::vector<Impulse> impulses = o.impulses;
+  std::stable_sort(impulses.begin(), impulses.end(),
+                   [](const Impulse& x, const Impulse& y) { return x.time < y.time; });
+  for (const Impulse& imp : impulses) {
+    if (imp.agent < 0 || imp.agent >= static_cast<int>(agents.size())) {
+      throw InputError("impulses.agent", "no vehicle with index " + std::to_string(imp.agent));
+    }
+  }
+  std::size_t next_impulse = 0;
+
+  for (long k = 0;; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    for (std::size_t i = 0; i < agents.size(); ++i) {
+      Running& r = run[i];
+      if (k % r.steps_per_control == 0) {
+        r.command = agents[i].control(t, r.state);
+        r.setpoints.speeds = model::rotor_speed_setpoints(agents[i].vehicle, r.command);
+      }
+      if (log_every > 0 && k % log_every == 0) {
+        Log& log = result.logs[i];
+        LogSample sample;
+        sample.t = t;
+        sample.state = r.state;
+        sample.wrench = agents[i].vehicle.wrench_from_speeds(r.state.rotor_speeds);
+        sample.rotor_setpoints = r.setpoints.speeds;
+        log.samples.push_back(sample);
+        if (!log.diagnostic_names.empty()) {
+          const std::size_t n = log.diagnostic_names.size();
+          log.diagnostics.resize(log.diagnostics.size() + n, 0.0);
+          if (agents[i].diagnostics) {
+            agents[i].diagnostics(t, r.state, r.command, &log.diagnostics[log.diagnostics.size() - n]);
+          }
+        }
+      }
+    }
+    if (k == steps) break;
+    while (next_impulse < impulses.size() && impulses[next_impulse].time < t + 0.5 * dt) {
+      const Impulse& imp = impulses[next_impulse++];
+      const auto i = static_cast<std::size_t>(imp.agent);
+      model::apply_impulse(agents[i].vehicle, run[i].state, imp.linear_W, imp.angular_B);
+    }
+    for (std::size_t i = 0; i < agents.size(); ++i) {
+      Running& r = run[i];
+      const model::Disturbance d =
+          agents[i].disturbance ? agents[i].disturbance(t, r.state) : model::Disturbance{};
+      r.state = r.integrator.step(r.state, r.setpoints, d);
+      const std::string why = divergence_reason(r.state, o);
+      if (!why.empty()) {
+        std::ostringstream ss;
+        ss << "vehicle " << i << " (" << agents[i].vehicle.name() << ") diverged at t = "
+           << t + dt << " s: " << why;
+        result.diverged = true;
+        result.divergence_time = t + dt;
+        result.message = ss.str();
+        for (const Running& rr : run) result.final_states.push_back(rr.state);
+        return result;
+      }
+    }
+    if (o.collisions && agents.size() > 1) {
+      for (std::size_t i = 0; i < agents.size(); ++i) {
+        for (std::size_t j = i + 1; j < agents.size(); ++j) {
+          model::State& a = run[i].state;
+          model::State& b = run[j].state;
+          const Eigen::Vector3d d = b.position - a.position;
+          const double dist = d.norm();
+          const double reach = agents[i].vehicle.params().radius + agents[j].vehicle.params().radius;
+          if (dist >= reach || dist == 0.0) continue;
+          const Eigen::Vector3d n = d / dist;
+          const double closing = (b.velocity - a.velocity).dot(n);
+          if (closing >= 0.0) continue;
+          // Frictionless spheres: a normal impulse that reverses restitution x closing speed.
+          const double ma = agents[i].vehicle.mass(), mb = agents[j].vehicle.mass();
+          const double J = -(1.0 + o.restitution) * closing / (1.0 / ma + 1.0 / mb);
+          a.velocity -= J / ma * n;
+          b.velocity += J / mb * n;
+          result.collisions.push_back(
+              {t + dt, static_cast<int>(i), static_cast<int>(j), -closing});
+        }
+      }
+    }
+  }
+  for (const Running& r : run) result.final_states.push_back(r.state);
+  return result;
+}
+
+}  // namespace flatflight::sim
