@@ -1,37 +1,18 @@
 #include <gtest/gtest.h>
 
-#include <array>
-#include <cstdio>
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include "../support/run_cli.hpp"
 
 namespace fs = std::filesystem;
 
-namespace {
-struct Run {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-Run run_cli(const std::string& args) {
-  const std::string command = std::string(FLATFLIGHT_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pclose(pipe);
-  return {WEXITSTATUS(status), out};
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-}  // namespace
+using flatflight::testing::run_cli;
+using flatflight::testing::slurp;
 
 TEST(CliSim, HoverRunWritesALogAndASummary) {
   const fs::path out = fs::temp_directory_path() / "flatflight_cli_sim.csv";
@@ -41,7 +22,7 @@ TEST(CliSim, HoverRunWritesALogAndASummary) {
   std::ostringstream speeds;
   speeds.precision(17);
   speeds << w << "," << w << "," << w << "," << w;
-  const Run r = run_cli("sim --vehicle crazyflie --rotor-speeds " + speeds.str() +
+  const auto r = run_cli("sim --vehicle crazyflie --rotor-speeds " + speeds.str() +
                         " --duration 2 --rate 50 --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("log: " + out.string()), std::string::npos) << r.output;
@@ -54,7 +35,7 @@ TEST(CliSim, HoverRunWritesALogAndASummary) {
 TEST(CliSim, SpinUpAboutZAgreesWithTheAnalyticYawAcceleration) {
   const fs::path out = fs::temp_directory_path() / "flatflight_cli_spin.csv";
   // Rotors 1,3 (spin +1) faster than 2,4: a yaw moment 2 kM (w13^2 - w24^2).
-  const Run r = run_cli("sim --vehicle crazyflie --rotor-speeds 1900,1700,1900,1700 "
+  const auto r = run_cli("sim --vehicle crazyflie --rotor-speeds 1900,1700,1900,1700 "
                         "--duration 0.5 --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string csv = slurp(out);
@@ -92,7 +73,7 @@ TEST(CliSim, BadFlagsGiveOneClearLineAndANonZeroExit) {
       {"fly", "unknown command 'fly'"},
   };
   for (const Case& c : cases) {
-    const Run r = run_cli(c.args);
+    const auto r = run_cli(c.args);
     EXPECT_NE(r.exit_code, 0) << c.args;
     EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << "\n" << r.output;
     EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
