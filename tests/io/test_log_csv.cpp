@@ -18,7 +18,7 @@ sim::Log tumbling_log() {
   model::State s = model::hover_state(v);
   s.omega_B = Eigen::Vector3d(20.0, -5.0, 3.0);
   std::vector<sim::Agent> agents{
-      sim::Agent{v, s, sim::hold_rotor_speeds(s.rotor_speeds), 100.0, {"margin"},
+      sim::Agent{v, s, sim::hold_rotor_speeds(s.rotor_speeds), 100.0, {}, {"margin"},
                  [](double t, const model::State&, const model::Command&, double* out) {
                    out[0] = 2.0 * t;
                  }}};
@@ -65,7 +65,9 @@ TEST(LogCsv, HeaderRowsAndExactNumbers) {
     const Eigen::Vector4d q(std::stod(rows[k][7]), std::stod(rows[k][8]), std::stod(rows[k][9]),
                             std::stod(rows[k][10]));
     EXPECT_NEAR(q.norm(), 1.0, 1e-15);
-    if (k > 1) EXPECT_GT(q.dot(previous_q), 0.0);  // no hemisphere jumps
+    if (k > 1) {
+      EXPECT_GT(q.dot(previous_q), 0.0);  // no hemisphere jumps
+    }
     previous_q = q;
     EXPECT_DOUBLE_EQ(std::stod(rows[k][26]), 2.0 * s.t);
   }
