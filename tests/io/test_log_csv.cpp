@@ -97,6 +97,6 @@ TEST(AtomicFile, ReplacesWholeFilesAndLeavesNoTemporaries) {
 
 TEST(FormatDouble, RoundTripsExactly) {
   for (double v : {0.1, 1.0 / 3.0, -2.5e-300, 6.02214076e23, 5e-324}) {
-    EXPECT_EQ(std::stod(io::format_double(v)), v);
+    EXPECT_EQ(std::strtod(io::format_double(v).c_str(), nullptr), v);
   }
 }

@@ -29,7 +29,7 @@ TEST(Simulator, HoldsTheCommandBetweenControlStepsAndLogsAtItsRate) {
   o.log_rate = 10.0;
   const sim::Result r = sim::simulate(agents, o);
   ASSERT_EQ(calls.size(), 51u);  // t = 0, 0.02, ..., 1.0
-  for (std::size_t i = 0; i < calls.size(); ++i) EXPECT_NEAR(calls[i], 0.02 * i, 1e-12);
+  for (std::size_t i = 0; i < calls.size(); ++i) EXPECT_NEAR(calls[i], 0.02 * static_cast<double>(i), 1e-12);
   ASSERT_EQ(r.logs[0].samples.size(), 11u);
   EXPECT_NEAR(r.logs[0].samples.back().t, 1.0, 1e-12);
   EXPECT_FALSE(r.diverged);
