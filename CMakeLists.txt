@@ -48,7 +48,7 @@ target_include_directories(flatflight PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(flatflight PUBLIC cxx_std_20)
 target_link_libraries(flatflight PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_options(flatflight PRIVATE ${FLATFLIGHT_WARNINGS})
 set_target_properties(flatflight PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME flatflight)
 
