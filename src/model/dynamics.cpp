@@ -61,6 +61,18 @@ Integrator::Integrator(const Vehicle& vehicle, double dt) : vehicle_(&vehicle), 
 }
 
 namespace {
+// The RK4 update of R leaves SO(3) by O(h^5) per step, which one Newton-Schulz step squares
+// away. At |omega| h of order 1 (a spin-up far beyond the step the simulator was set up
+// for) the drift is large and RK4's polynomial in h hat(omega) even amplifies it; then
+// project exactly (SVD), so R stays a rotation whatever the step.
+Matrix3d back_onto_so3(const Matrix3d& R) {
+  const Matrix3d M = R.transpose() * R;
+  if ((M - Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-7) {
+    return 0.5 * R * (3.0 * Matrix3d::Identity() - M);
+  }
+  return math::project_to_so3(R);
+}
+
 State advance(const State& s0, const RigidBodyDerivative& k, double h) {
   State s;
   s.position = s0.position + h * k.velocity;
@@ -91,7 +103,7 @@ State Integrator::step(const State& s0, const RotorSpeedCommand& command,
   s.position = s0.position + c * (k1.velocity + 2.0 * (k2.velocity + k3.velocity) + k4.velocity);
   s.velocity = s0.velocity +
                c * (k1.acceleration + 2.0 * (k2.acceleration + k3.acceleration) + k4.acceleration);
-  s.R_WB = math::reorthonormalize(s0.R_WB + c * (k1.R_dot + 2.0 * (k2.R_dot + k3.R_dot) + k4.R_dot));
+  s.R_WB = back_onto_so3(s0.R_WB + c * (k1.R_dot + 2.0 * (k2.R_dot + k3.R_dot) + k4.R_dot));
   s.omega_B = s0.omega_B +
               c * (k1.omega_dot + 2.0 * (k2.omega_dot + k3.omega_dot) + k4.omega_dot);
   s.rotor_speeds = w_full;

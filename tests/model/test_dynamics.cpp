@@ -213,3 +213,19 @@ TEST(Planar, MatchesTheThreeDimensionalModelInTheYzPlane) {
   EXPECT_NEAR(s3.position.x(), 0.0, 1e-15);
   EXPECT_GT(std::abs(s2.phi), 0.1);
 }
+
+TEST(Dynamics, RotationStaysOnSo3AtAnyBodyRateStep) {
+  // |omega| h = 2 and 3.5 rad per step: far beyond an accurate step, but R must remain a
+  // rotation (RK4 alone amplifies the drift there).
+  const Vehicle v = preset("crazyflie");
+  const Integrator integrator(v, 1e-3);
+  for (const double omega_h : {2.0, 3.5}) {
+    State s = hover_state(v);
+    s.omega_B = Vector3d(0.0, 0.0, omega_h / 1e-3);
+    const RotorSpeedCommand hold{s.rotor_speeds};
+    for (int k = 0; k < 1000; ++k) s = integrator.step(s, hold);
+    ASSERT_TRUE(s.R_WB.allFinite());
+    EXPECT_LT((s.R_WB.transpose() * s.R_WB - Matrix3d::Identity()).norm(), 1e-12);
+    EXPECT_NEAR(s.R_WB.determinant(), 1.0, 1e-12);
+  }
+}

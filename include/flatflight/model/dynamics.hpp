@@ -7,7 +7,8 @@
 //
 // Integrator: classical RK4 on (p, v, R, omega) with R carried as a 3x3 matrix and pulled
 // back onto SO(3) after every step by one Newton-Schulz step (the drift of a step is
-// O(h^5), so the projection keeps fourth order and R orthonormal to ~1e-15). The motor lag
+// O(h^5), so the projection keeps fourth order and R orthonormal to ~1e-15; should the drift
+// exceed 1e-7, at |omega| h of order 1, the exact SVD projection is used). The motor lag
 // is linear with a set-point that is constant over the step, so it is integrated exactly:
 // every RK stage uses w(t + c h) = w_cmd + (w(t) - w_cmd) exp(-c h / tau). That makes the
 // step unconditionally stable in the lag for any h / tau (a stiff lag cannot blow it up).
