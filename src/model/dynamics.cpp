@@ -51,10 +51,12 @@ RigidBodyDerivative rigid_body_derivative(const Vehicle& vehicle, const State& s
 
 Integrator::Integrator(const Vehicle& vehicle, double dt) : vehicle_(&vehicle), dt_(dt) {
   const auto n = static_cast<Eigen::Index>(vehicle.rotor_count());
+  decay_start_.resize(n);
   decay_half_.resize(n);
   decay_full_.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const double tau = vehicle.rotor(static_cast<int>(i)).motor_time_constant;
+    decay_start_[i] = tau > 0.0 ? 1.0 : 0.0;  // without lag the set-point acts at once
     decay_half_[i] = tau > 0.0 ? std::exp(-0.5 * dt / tau) : 0.0;
     decay_full_[i] = tau > 0.0 ? std::exp(-dt / tau) : 0.0;
   }
@@ -89,9 +91,9 @@ State Integrator::step(const State& s0, const RotorSpeedCommand& command,
   const double h = dt_;
   const RotorVector& w_cmd = command.speeds;
   // Exact motor-lag solution at the stage times 0, h/2 and h.
-  const RotorVector w0 = s0.rotor_speeds;
-  const RotorVector w_half = w_cmd + decay_half_.cwiseProduct(w0 - w_cmd);
-  const RotorVector w_full = w_cmd + decay_full_.cwiseProduct(w0 - w_cmd);
+  const RotorVector w0 = w_cmd + decay_start_.cwiseProduct(s0.rotor_speeds - w_cmd);
+  const RotorVector w_half = w_cmd + decay_half_.cwiseProduct(s0.rotor_speeds - w_cmd);
+  const RotorVector w_full = w_cmd + decay_full_.cwiseProduct(s0.rotor_speeds - w_cmd);
 
   const RigidBodyDerivative k1 = rigid_body_derivative(v, s0, w0, disturbance);
   const RigidBodyDerivative k2 = rigid_body_derivative(v, advance(s0, k1, 0.5 * h), w_half, disturbance);

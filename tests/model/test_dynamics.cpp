@@ -229,3 +229,18 @@ TEST(Dynamics, RotationStaysOnSo3AtAnyBodyRateStep) {
     EXPECT_NEAR(s.R_WB.determinant(), 1.0, 1e-12);
   }
 }
+
+TEST(Dynamics, WithoutMotorLagASetPointActsFromTheStartOfTheStep) {
+  // tau = 0: a held command must act over the whole step, so constant thrust from rest
+  // gives exactly z = (T/m - g) t^2 / 2 whatever speeds the state carried before.
+  VehicleParams p = preset_params("plus");
+  const Vehicle v(p);
+  State s;
+  s.rotor_speeds = RotorVector::Zero(4);  // stale speeds from before the command
+  const RotorSpeedCommand cmd{RotorVector::Constant(4, 600.0)};
+  const double dt = 0.01;
+  const Integrator integrator(v, dt);
+  for (int k = 0; k < 100; ++k) s = integrator.step(s, cmd);
+  const double a = 4 * v.rotor(0).thrust_coefficient * 600.0 * 600.0 / v.mass() - v.gravity();
+  EXPECT_NEAR(s.position.z(), 0.5 * a * 1.0, 1e-12);
+}

@@ -51,7 +51,8 @@ class Integrator {
  private:
   const Vehicle* vehicle_;
   double dt_;
-  RotorVector decay_half_, decay_full_;  // exp(-h/(2 tau)), exp(-h/tau) per rotor
+  // Per rotor: 1 (0 without lag), exp(-h/(2 tau)), exp(-h/tau).
+  RotorVector decay_start_, decay_half_, decay_full_;
 };
 
 // Convenience: one RK4 step (builds an Integrator each call; use Integrator in loops).
