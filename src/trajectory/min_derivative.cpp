@@ -1,0 +1,450 @@
+#include "flatflight/trajectory/min_derivative.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "flatflight/error.hpp"
+#include "hermite_tables.hpp"
+#include "min_derivative_kernels.hpp"
+
+namespace flatflight::trajectory {
+namespace {
+
+std::string waypoint_field(int waypoint) {
+  return "waypoint " + std::to_string(waypoint);
+}
+
+void check_durations(const std::vector<double>& durations) {
+  for (std::size_t i = 0; i < durations.size(); ++i)
+    if (!std::isfinite(durations[i]) || durations[i] <= 0.0)
+      throw InputError("durations",
+                       "piece " + std::to_string(i) + ": duration must be positive and finite");
+}
+
+// Cholesky factor of a K x K symmetric positive definite matrix, in place (lower triangle).
+// A non-positive or non-finite pivot means the fixed values leave the optimum non-unique or
+// the durations are too disparate for double precision.
+template <int K>
+void cholesky(Eigen::Matrix<double, K, K>& S) {
+  for (int c = 0; c < K; ++c) {
+    double d = S(c, c);
+    for (int p = 0; p < c; ++p) d -= S(c, p) * S(c, p);
+    if (!(d > 0.0) || !std::isfinite(d))
+      throw InputError("constraints",
+                       "the minimum-derivative system is singular: the fixed derivatives do not "
+                       "determine a unique optimum, or the durations are too disparate");
+    const double l = std::sqrt(d);
+    S(c, c) = l;
+    for (int r = c + 1; r < K; ++r) {
+      double v = S(r, c);
+      for (int p = 0; p < c; ++p) v -= S(r, p) * S(c, p);
+      S(r, c) = v / l;
+    }
+  }
+}
+
+// Solves (L L^T) x = b in place for one column of stride 1.
+template <int K>
+void cholesky_solve(const Eigen::Matrix<double, K, K>& L, double* b) {
+  for (int r = 0; r < K; ++r) {
+    double v = b[r];
+    for (int p = 0; p < r; ++p) v -= L(r, p) * b[p];
+    b[r] = v / L(r, r);
+  }
+  for (int r = K - 1; r >= 0; --r) {
+    double v = b[r];
+    for (int p = r + 1; p < K; ++p) v -= L(p, r) * b[p];
+    b[r] = v / L(r, r);
+  }
+}
+
+// Blocks of one piece's cost, x_a^T P x_a + 2 x_a^T Q x_b + x_b^T R x_b, in unscaled
+// derivatives: H_ef(T) = H_ef T^(r_e + r_f + 1 - 2K).
+template <int K>
+void piece_blocks(double T, Eigen::Matrix<double, K, K>& P, Eigen::Matrix<double, K, K>& Q,
+                  Eigen::Matrix<double, K, K>& R) {
+  using Tab = detail::Tables<K>;
+  double pw[2 * K - 1];
+  const double base = std::pow(T, 1 - 2 * K);
+  pw[0] = base;
+  for (int e = 1; e < 2 * K - 1; ++e) pw[e] = pw[e - 1] * T;
+  for (int r = 0; r < K; ++r)
+    for (int s = 0; s < K; ++s) {
+      P(r, s) = Tab::H[r][s] * pw[r + s];
+      Q(r, s) = Tab::H[r][K + s] * pw[r + s];
+      R(r, s) = Tab::H[K + r][K + s] * pw[r + s];
+    }
+}
+
+// The general kernel: any fixed/free pattern shared by the m axes listed. Block-tridiagonal
+// elimination over the waypoints' full K-vectors of derivatives, fixed entries turned into
+// identity rows whose values move to the right-hand side.
+template <int K>
+void solve_group(const MinimumDerivativeProblem& problem, const int* axes, int m,
+                 const MinimumDerivativeOptions& options, MinimumDerivativeSolution& out,
+                 std::vector<double>& g_store, std::vector<double>& z_store) {
+  using Mat = Eigen::Matrix<double, K, K>;
+  const int N = problem.piece_count(), D = problem.dimension();
+  const std::vector<double>& durations = problem.durations();
+  const std::vector<double>& values = problem.values();
+  const std::vector<std::uint8_t>& mask = problem.fixed_mask();
+  const auto fixed = [&](int j, int r) { return mask[(j * K + r) * D + axes[0]] != 0; };
+  const auto value = [&](int j, int r, int a) { return values[(j * K + r) * D + axes[a]]; };
+
+  g_store.resize(static_cast<std::size_t>(N + 1) * K * K);
+  z_store.resize(static_cast<std::size_t>(N + 1) * K * m);
+
+  Mat P_next, Q_next, R_next, P_prev, Q_prev, R_prev;
+  for (int j = 0; j <= N; ++j) {
+    // Unmasked blocks of the pieces either side (the right-hand side needs them whole).
+    if (j > 0) piece_blocks<K>(durations[j - 1], P_prev, Q_prev, R_prev);
+    if (j < N) piece_blocks<K>(durations[j], P_next, Q_next, R_next);
+    Mat S = Mat::Zero();
+    if (j > 0) S += R_prev;
+    if (j < N) S += P_next;
+    double* y = z_store.data() + static_cast<std::size_t>(j) * K * m;
+    for (int a = 0; a < m; ++a) {
+      for (int r = 0; r < K; ++r) {
+        double v;
+        if (fixed(j, r)) {
+          v = value(j, r, a);
+        } else {
+          v = 0.0;
+          for (int s = 0; s < K; ++s) {
+            if (fixed(j, s)) v -= S(r, s) * value(j, s, a);
+            if (j > 0 && fixed(j - 1, s)) v -= Q_prev(s, r) * value(j - 1, s, a);
+            if (j < N && fixed(j + 1, s)) v -= Q_next(r, s) * value(j + 1, s, a);
+          }
+        }
+        y[a * K + r] = v;
+      }
+    }
+    for (int r = 0; r < K; ++r) {
+      if (!fixed(j, r)) continue;
+      S.row(r).setZero();
+      S.col(r).setZero();
+      S(r, r) = 1.0;
+      if (j < N) Q_next.row(r).setZero();
+    }
+    if (j < N)
+      for (int s = 0; s < K; ++s)
+        if (fixed(j + 1, s)) Q_next.col(s).setZero();
+    if (j > 0) {
+      // Coupling to waypoint j-1 between free entries only; G_{j-1} = S_{j-1}^-1 Q_prev.
+      for (int r = 0; r < K; ++r) {
+        if (fixed(j - 1, r)) Q_prev.row(r).setZero();
+        if (fixed(j, r)) Q_prev.col(r).setZero();
+      }
+      const Eigen::Map<const Mat> G(g_store.data() + static_cast<std::size_t>(j - 1) * K * K);
+      S.noalias() -= Q_prev.transpose() * G;
+      const double* z_prev = z_store.data() + static_cast<std::size_t>(j - 1) * K * m;
+      for (int a = 0; a < m; ++a)
+        for (int r = 0; r < K; ++r) {
+          double v = 0.0;
+          for (int s = 0; s < K; ++s) v += Q_prev(s, r) * z_prev[a * K + s];
+          y[a * K + r] -= v;
+        }
+    }
+    cholesky<K>(S);
+    for (int a = 0; a < m; ++a) cholesky_solve<K>(S, y + a * K);
+    if (j < N) {
+      Eigen::Map<Mat> G(g_store.data() + static_cast<std::size_t>(j) * K * K);
+      G = Q_next;
+      for (int c = 0; c < K; ++c) cholesky_solve<K>(S, G.data() + c * K);
+    }
+  }
+
+  // Backward: x_j = z_j - G_j x_{j+1}, in place in z_store, then the pieces.
+  for (int j = N - 1; j >= 0; --j) {
+    const Eigen::Map<const Mat> G(g_store.data() + static_cast<std::size_t>(j) * K * K);
+    double* x = z_store.data() + static_cast<std::size_t>(j) * K * m;
+    const double* x_next = x + K * m;
+    for (int a = 0; a < m; ++a)
+      for (int r = 0; r < K; ++r) {
+        double v = 0.0;
+        for (int s = 0; s < K; ++s) v += G(r, s) * x_next[a * K + s];
+        x[a * K + r] -= v;
+      }
+  }
+  double* coefficients = PiecewisePolynomialAccess::coefficients(out.trajectory);
+  for (int i = 0; i < N; ++i) {
+    const double* xa = z_store.data() + static_cast<std::size_t>(i) * K * m;
+    const double* xb = xa + K * m;
+    for (int a = 0; a < m; ++a) {
+      double cost = 0.0, gradient = 0.0;
+      detail::emit_piece<K>(durations[i], xa + a * K, xb + a * K,
+                            coefficients + (static_cast<std::size_t>(i) * D + axes[a]) * 2 * K,
+                            &cost, options.duration_gradient ? &gradient : nullptr);
+      out.cost_per_axis[axes[a]] += cost;
+      if (options.duration_gradient) out.duration_gradient[i] += gradient;
+    }
+  }
+}
+
+// True when some polynomial of degree < K that is not zero satisfies every fixed
+// constraint with value zero: then it can be added to any solution at no cost.
+bool underdetermined(const MinimumDerivativeProblem& problem, int axis) {
+  const int K = problem.order(), D = problem.dimension(), W = problem.waypoint_count();
+  const auto& mask = problem.fixed_mask();
+  for (int j = 0; j < W; ++j) {
+    bool all = true;
+    for (int r = 0; r < K; ++r) all = all && mask[(j * K + r) * D + axis] != 0;
+    if (all) return false;
+  }
+  // Birkhoff interpolation matrix on normalised time: row (j, r) = d^r/ds^r s^m at s_j.
+  std::vector<double> times(W, 0.0);
+  for (int j = 1; j < W; ++j) times[j] = times[j - 1] + problem.durations()[j - 1];
+  const double span = times.back();
+  std::vector<double> rows;
+  int count = 0;
+  for (int j = 0; j < W; ++j)
+    for (int r = 0; r < K; ++r) {
+      if (mask[(j * K + r) * D + axis] == 0) continue;
+      const double s = 2.0 * times[j] / span - 1.0;
+      for (int p = 0; p < K; ++p) {
+        double v = 0.0;
+        if (p >= r) {
+          v = 1.0;
+          for (int q = p - r + 1; q <= p; ++q) v *= q;
+          v *= std::pow(s, p - r) * std::pow(0.5 * span, r);
+        }
+        rows.push_back(v);
+      }
+      ++count;
+    }
+  if (count < K) return true;
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> M(
+      rows.data(), count, K);
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(M);
+  qr.setThreshold(1e-12);
+  return qr.rank() < K;
+}
+
+template <int K>
+void solve_order(const MinimumDerivativeProblem& problem, const MinimumDerivativeOptions& options,
+                 MinimumDerivativeSolution& out) {
+  const int D = problem.dimension();
+  std::vector<double> g_store, z_store;
+  if (problem.standard_pattern()) {
+    detail::solve_standard<K>(problem, options, out);
+    return;
+  }
+  for (int d = 0; d < D; ++d)
+    if (underdetermined(problem, d))
+      throw InputError("constraints", "axis " + std::to_string(d) +
+                                          ": the fixed derivatives leave the optimum non-unique "
+                                          "(a low-degree polynomial fits them at no cost)");
+  if (problem.axes_share_pattern()) {
+    std::vector<int> axes(D);
+    for (int d = 0; d < D; ++d) axes[d] = d;
+    solve_group<K>(problem, axes.data(), D, options, out, g_store, z_store);
+  } else {
+    for (int d = 0; d < D; ++d) solve_group<K>(problem, &d, 1, options, out, g_store, z_store);
+  }
+}
+
+}  // namespace
+
+MinimumDerivativeProblem::MinimumDerivativeProblem(int order, const Eigen::MatrixXd& waypoints,
+                                                   std::vector<double> durations)
+    : order_(order),
+      dimension_(static_cast<int>(waypoints.rows())),
+      durations_(std::move(durations)) {
+  if (order < 2 || order > 4)
+    throw InputError("order", "must be 2 (acceleration), 3 (jerk) or 4 (snap)");
+  if (waypoints.rows() < 1) throw InputError("waypoints", "need at least one axis");
+  if (waypoints.cols() < 2) throw InputError("waypoints", "need at least 2 waypoints");
+  if (durations_.size() + 1 != static_cast<std::size_t>(waypoints.cols()))
+    throw InputError("durations", "need one duration per piece (waypoints - 1 = " +
+                                      std::to_string(waypoints.cols() - 1) + "), got " +
+                                      std::to_string(durations_.size()));
+  check_durations(durations_);
+  const int W = waypoint_count();
+  values_.assign(static_cast<std::size_t>(W) * order_ * dimension_, 0.0);
+  fixed_.assign(values_.size(), 0);
+  fixed_axes_.assign(static_cast<std::size_t>(W) * order_, 0);
+  for (int j = 0; j < W; ++j) {
+    for (int d = 0; d < dimension_; ++d) {
+      const double q = waypoints(d, j);
+      if (!std::isfinite(q))
+        throw InputError("waypoints", waypoint_field(j) + ": coordinate " + std::to_string(d) +
+                                          " must be finite");
+      values_[index(j, 0, d)] = q;
+      fixed_[index(j, 0, d)] = 1;
+    }
+    fixed_axes_[static_cast<std::size_t>(j) * order_] =
+        static_cast<std::uint8_t>(std::min(dimension_, 255));
+    if (j == 0 || j == W - 1)
+      for (int r = 1; r < order_; ++r) {
+        for (int d = 0; d < dimension_; ++d) fixed_[index(j, r, d)] = 1;
+        fixed_axes_[static_cast<std::size_t>(j) * order_ + r] =
+            static_cast<std::uint8_t>(std::min(dimension_, 255));
+      }
+  }
+  if (dimension_ > 255) throw InputError("waypoints", "at most 255 axes");
+}
+
+void MinimumDerivativeProblem::set_durations(std::vector<double> durations) {
+  if (durations.size() != durations_.size())
+    throw InputError("durations", "expected " + std::to_string(durations_.size()) + " durations");
+  check_durations(durations);
+  durations_ = std::move(durations);
+}
+
+std::size_t MinimumDerivativeProblem::index(int waypoint, int derivative, int axis) const {
+  return (static_cast<std::size_t>(waypoint) * order_ + derivative) * dimension_ + axis;
+}
+
+void MinimumDerivativeProblem::check(int waypoint, int derivative, int axis) const {
+  if (waypoint < 0 || waypoint >= waypoint_count())
+    throw InputError("waypoint", "index " + std::to_string(waypoint) + " out of range");
+  if (derivative < 0 || derivative >= order_)
+    throw InputError("derivative", "must be in 0.." + std::to_string(order_ - 1));
+  if (axis < 0 || axis >= dimension_)
+    throw InputError("axis", "index " + std::to_string(axis) + " out of range");
+}
+
+void MinimumDerivativeProblem::set_fixed(std::size_t entry, bool fixed) {
+  if ((fixed_[entry] != 0) == fixed) return;
+  const std::size_t pair = entry / dimension_;
+  const auto mixed = [&](int count) { return count > 0 && count < dimension_; };
+  const bool was_mixed = mixed(fixed_axes_[pair]);
+  const int waypoint = static_cast<int>(pair / order_),
+            derivative = static_cast<int>(pair % order_);
+  const bool standard =
+      derivative == 0 || waypoint == 0 || waypoint == waypoint_count() - 1;  // default: fixed
+  if (fixed == standard)
+    --nonstandard_entries_;
+  else
+    ++nonstandard_entries_;
+  fixed_[entry] = fixed ? 1 : 0;
+  fixed_axes_[pair] = static_cast<std::uint8_t>(fixed_axes_[pair] + (fixed ? 1 : -1));
+  const bool is_mixed = mixed(fixed_axes_[pair]);
+  if (was_mixed && !is_mixed) --mixed_entries_;
+  if (!was_mixed && is_mixed) ++mixed_entries_;
+}
+
+void MinimumDerivativeProblem::fix(int waypoint, int derivative, int axis, double value) {
+  check(waypoint, derivative, axis);
+  if (!std::isfinite(value))
+    throw InputError("waypoints", waypoint_field(waypoint) + ": derivative " +
+                                      std::to_string(derivative) + " must be finite");
+  const std::size_t e = index(waypoint, derivative, axis);
+  values_[e] = value;
+  set_fixed(e, true);
+}
+
+void MinimumDerivativeProblem::fix(int waypoint, int derivative, const Eigen::VectorXd& value) {
+  if (value.size() != dimension_)
+    throw InputError("waypoints", waypoint_field(waypoint) + ": expected " +
+                                      std::to_string(dimension_) + " values");
+  for (int d = 0; d < dimension_; ++d) fix(waypoint, derivative, d, value[d]);
+}
+
+void MinimumDerivativeProblem::set_free(int waypoint, int derivative, int axis) {
+  check(waypoint, derivative, axis);
+  set_fixed(index(waypoint, derivative, axis), false);
+}
+
+void MinimumDerivativeProblem::set_free(int waypoint, int derivative) {
+  for (int d = 0; d < dimension_; ++d) set_free(waypoint, derivative, d);
+}
+
+bool MinimumDerivativeProblem::is_fixed(int waypoint, int derivative, int axis) const {
+  check(waypoint, derivative, axis);
+  return fixed_[index(waypoint, derivative, axis)] != 0;
+}
+
+double MinimumDerivativeProblem::value(int waypoint, int derivative, int axis) const {
+  check(waypoint, derivative, axis);
+  return values_[index(waypoint, derivative, axis)];
+}
+
+void solve_minimum_derivative(const MinimumDerivativeProblem& problem,
+                              const MinimumDerivativeOptions& options,
+                              MinimumDerivativeSolution& out) {
+  const int K = problem.order(), D = problem.dimension(), N = problem.piece_count();
+  const PiecewisePolynomial& t = out.trajectory;
+  const bool reuse = t.dimension() == D && t.degree() == 2 * K - 1 && t.piece_count() == N;
+  if (reuse) {
+    PiecewisePolynomialAccess::set_durations(out.trajectory, problem.durations());
+  } else {
+    out.trajectory = PiecewisePolynomialAccess::make(D, 2 * K - 1, problem.durations());
+  }
+  out.cost_per_axis.assign(D, 0.0);
+  if (options.duration_gradient)
+    out.duration_gradient.assign(N, 0.0);
+  else
+    out.duration_gradient.clear();
+  switch (K) {
+    case 2:
+      solve_order<2>(problem, options, out);
+      break;
+    case 3:
+      solve_order<3>(problem, options, out);
+      break;
+    default:
+      solve_order<4>(problem, options, out);
+      break;
+  }
+  out.cost = 0.0;
+  for (double c : out.cost_per_axis) out.cost += c;
+}
+
+MinimumDerivativeSolution solve_minimum_derivative(const MinimumDerivativeProblem& problem,
+                                                   const MinimumDerivativeOptions& options) {
+  MinimumDerivativeSolution out;
+  solve_minimum_derivative(problem, options, out);
+  return out;
+}
+
+double piece_cost(const PiecewisePolynomial& trajectory, int piece, int axis, int order) {
+  if (order < 1) throw InputError("order", "must be at least 1");
+  const double T = trajectory.duration(piece);
+  const int degree = trajectory.degree();
+  // p^(k)(T s) = sum_p d_p s^p with d_p = c_{p+k} (p+k)!/p! T^p; exact Gauss-Legendre.
+  const int n = degree - order + 1;
+  if (n <= 0) return 0.0;
+  std::vector<double> d(n);
+  for (int p = 0; p < n; ++p) {
+    double f = 1.0;
+    for (int q = p + 1; q <= p + order; ++q) f *= q;
+    d[p] = trajectory.coefficient(piece, axis, p + order) * f * std::pow(T, p);
+  }
+  // Gauss-Legendre on [0, 1] with enough nodes for degree 2(n-1).
+  const int nodes = n;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(nodes, nodes);
+  for (int i = 1; i < nodes; ++i) J(i, i - 1) = J(i - 1, i) = i / std::sqrt(4.0 * i * i - 1.0);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(J);
+  double integral = 0.0;
+  for (int q = 0; q < nodes; ++q) {
+    const double s = 0.5 * (eig.eigenvalues()[q] + 1.0);
+    const double w = eig.eigenvectors()(0, q) * eig.eigenvectors()(0, q);  // sums to 1 on [0,1]
+    double v = 0.0;
+    for (int p = n - 1; p >= 0; --p) v = v * s + d[p];
+    integral += w * v * v;
+  }
+  return integral * T;
+}
+
+double trajectory_cost(const PiecewisePolynomial& trajectory, int order) {
+  double J = 0.0;
+  for (int i = 0; i < trajectory.piece_count(); ++i)
+    for (int d = 0; d < trajectory.dimension(); ++d) J += piece_cost(trajectory, i, d, order);
+  return J;
+}
+
+MinimumDerivativeProblem reference_problem(int pieces) {
+  if (pieces < 1) throw InputError("pieces", "must be at least 1");
+  std::mt19937 gen(42);
+  Eigen::MatrixXd waypoints(3, pieces + 1);
+  for (int k = 0; k <= pieces; ++k)
+    for (int d = 0; d < 3; ++d)
+      waypoints(d, k) = -10.0 + 20.0 * (static_cast<double>(gen()) / 4294967296.0);
+  return MinimumDerivativeProblem(4, waypoints, std::vector<double>(pieces, 1.0));
+}
+
+}  // namespace flatflight::trajectory
