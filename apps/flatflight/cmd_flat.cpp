@@ -1,11 +1,147 @@
-// Placeholder until its issue lands; replaced by the real subcommand.
+// flatflight flat: sample a trajectory through the flatness map into a CSV of the full state
+// and inputs, and report its feasibility against the vehicle's limits.
+#include <cmath>
 #include <cstdio>
+#include <optional>
+#include <string>
 
+#include "args.hpp"
 #include "commands.hpp"
+#include "flatflight/error.hpp"
+#include "flatflight/flatness/feasibility.hpp"
+#include "flatflight/flatness/flatness_map.hpp"
+#include "flatflight/flatness/references.hpp"
+#include "flatflight/io/atomic_file.hpp"
+#include "flatflight/io/trajectory_files.hpp"
+#include "flatflight/model/presets.hpp"
 
 namespace flatflight::cli {
-int cmd_flat(const Arguments&) {
-  std::fprintf(stderr, "flatflight flat: error: not built yet\n");
-  return 1;
+namespace {
+
+const std::vector<OptionSpec> kSpecs = {
+    {"trajectory", true,
+     "--trajectory FILE     a JSON or Crazyflie CSV trajectory (x, y, z[, yaw])"},
+    {"reference", true, "--reference NAME     built-in: figure8, circle or lissajous"},
+    {"vehicle", true, "--vehicle PRESET     crazyflie, hummingbird, plus or pico"},
+    {"rate", true, "--rate HZ            samples per second"},
+    {"duration", true, "--duration S         seconds to sample (default: the whole trajectory)"},
+    {"out", true, "--out FILE.csv       where to write the samples (atomically)"},
+};
+
+constexpr const char* kHeader =
+    "t,x,y,z,vx,vy,vz,ax,ay,az,jx,jy,jz,sx,sy,sz,yaw,yaw_rate,yaw_acc,qw,qx,qy,qz,wx,wy,wz,"
+    "dwx,dwy,dwz,thrust,thrust_rate,thrust_acc,mx,my,mz";
+
+void append(std::string& line, double v) {
+  line += ',';
+  line += io::format_double(v);
 }
+void append(std::string& line, const Eigen::Vector3d& v) {
+  for (int i = 0; i < 3; ++i) append(line, v[i]);
+}
+
+}  // namespace
+
+int cmd_flat(const Arguments& argv) {
+  const Args args(argv, kSpecs);
+  if (args.help_requested()) {
+    std::printf("%s", format_help("flatflight flat (--trajectory FILE | --reference NAME) "
+                                  "--vehicle PRESET --rate HZ [--duration S] --out FILE.csv",
+                                  "Samples a trajectory through the differential-flatness map: "
+                                  "one CSV row per sample with the flat outputs, attitude "
+                                  "quaternion (w,x,y,z), body rates and their derivative, "
+                                  "thrust and its derivatives, moments and rotor forces f1..fN.",
+                                  kSpecs)
+                          .c_str());
+    return 0;
+  }
+  if (!args.positionals().empty()) {
+    throw UsageError("unexpected argument '" + args.positionals().front() + "'");
+  }
+  if (args.has("trajectory") == args.has("reference")) {
+    throw UsageError("give exactly one of --trajectory FILE and --reference NAME");
+  }
+  const model::Vehicle vehicle = model::preset(args.string("vehicle"));
+  const double rate = args.number("rate");
+  if (!(rate > 0.0)) throw UsageError("--rate: must be positive");
+  const std::string out = args.string("out");
+
+  std::optional<trajectory::PiecewisePolynomial> polynomial;
+  std::optional<flatness::SinusoidalReference> reference;
+  double available = 0.0;
+  if (args.has("trajectory")) {
+    polynomial = io::read_trajectory(args.string("trajectory"));
+    if (polynomial->dimension() != 3 && polynomial->dimension() != 4) {
+      throw InputError("trajectory",
+                       "must have 3 (x, y, z) or 4 (x, y, z, yaw) dimensions, has " +
+                           std::to_string(polynomial->dimension()),
+                       args.string("trajectory"));
+    }
+    available = polynomial->total_duration();
+  } else {
+    reference = flatness::builtin_reference(args.string("reference"));
+    available = reference->period;
+  }
+  double duration = available;
+  if (args.has("duration")) {
+    duration = args.number("duration");
+    if (!(duration > 0.0)) throw UsageError("--duration: must be positive");
+    if (polynomial && duration > available * (1.0 + 1e-12)) {
+      throw UsageError("--duration: " + io::format_double(duration) +
+                       " s is longer than the trajectory (" + io::format_double(available) + " s)");
+    }
+  }
+  const double steps = std::floor(duration * rate * (1.0 + 1e-12));
+  if (steps > 1e8) throw UsageError("--rate: more than 1e8 samples requested");
+  const long count = static_cast<long>(steps) + 1;
+
+  std::string csv = kHeader;
+  for (int i = 0; i < vehicle.rotor_count(); ++i) csv += ",f" + std::to_string(i + 1);
+  csv += '\n';
+  flatness::FlatState s;
+  double max_force = 0.0, min_force = 1e300;
+  for (long k = 0; k < count; ++k) {
+    const double t = static_cast<double>(k) / rate;
+    const flatness::FlatOutput f =
+        polynomial ? flatness::sample_flat_output(*polynomial, t) : reference->at(t);
+    const flatness::Singularity kind = flatness::flat_state(f, vehicle, s);
+    if (kind != flatness::Singularity::kNone) throw flatness::SingularityError(kind, t);
+    std::string line = io::format_double(t);
+    append(line, f.position);
+    append(line, f.velocity);
+    append(line, f.acceleration);
+    append(line, f.jerk);
+    append(line, f.snap);
+    append(line, f.yaw);
+    append(line, f.yaw_rate);
+    append(line, f.yaw_acceleration);
+    for (int i = 0; i < 4; ++i) append(line, s.quaternion_wxyz[i]);
+    append(line, s.omega_B);
+    append(line, s.omega_dot_B);
+    append(line, s.thrust);
+    append(line, s.thrust_rate);
+    append(line, s.thrust_acceleration);
+    append(line, s.moment_B);
+    for (int i = 0; i < vehicle.rotor_count(); ++i) append(line, s.rotor_forces[i]);
+    csv += line;
+    csv += '\n';
+    max_force = std::max(max_force, s.rotor_forces.maxCoeff());
+    min_force = std::min(min_force, s.rotor_forces.minCoeff());
+  }
+  io::write_file_atomically(out, csv);
+
+  const flatness::FeasibilityReport report =
+      polynomial ? flatness::check_feasibility(*polynomial, vehicle)
+                 : flatness::check_feasibility([&](double t) { return reference->at(t); }, duration,
+                                               reference->bounds(), vehicle);
+  std::printf("wrote %ld samples over %s s to %s\n", count, io::format_double(duration).c_str(),
+              out.c_str());
+  std::printf("rotor forces sampled: %.6g .. %.6g N (limits %.6g .. %.6g N)\n", min_force,
+              max_force, vehicle.force_min().minCoeff(), vehicle.force_max().maxCoeff());
+  std::printf("feasibility on [0, %s] s for the %s: %s\n",
+              io::format_double(polynomial ? available : duration).c_str(), vehicle.name().c_str(),
+              report.describe().c_str());
+  return 0;
+}
+
 }  // namespace flatflight::cli

@@ -1,0 +1,143 @@
+// The flatness map against the dynamics: an open-loop replay of its rotor speeds through the
+// simulator's integrator, the control module's independent derivation of the reference body
+// rates, and the geometric controller with and without the flatness feed-forward.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "flatflight/control/geometric.hpp"
+#include "flatflight/flatness/flatness_map.hpp"
+#include "flatflight/flatness/references.hpp"
+#include "flatflight/math/so3.hpp"
+#include "flatflight/model/dynamics.hpp"
+#include "flatflight/model/presets.hpp"
+#include "sinusoid_trajectory.hpp"
+
+namespace flatflight::flatness {
+namespace {
+
+model::State state_from(const FlatState& s) {
+  model::State x;
+  x.position = s.flat.position;
+  x.velocity = s.flat.velocity;
+  x.R_WB = s.R_WB;
+  x.omega_B = s.omega_B;
+  x.rotor_speeds = s.rotor_speeds;
+  return x;
+}
+
+// A figure eight twice as fast as the built-in one (period 3 s), on the Hummingbird.
+SinusoidalReference fast_figure8() {
+  SinusoidalReference r = builtin_reference("figure8");
+  for (auto& axis : r.terms) {
+    for (SinusoidTerm& t : axis) t.frequency *= 2.0;
+  }
+  r.period /= 2.0;
+  return r;
+}
+
+TEST(FlatnessDynamics, OpenLoopReplayOfRotorSpeedsFollowsTheTrajectory) {
+  // No motor lag: the rotors spin at what they are commanded.
+  const model::Vehicle vehicle = model::preset("plus");
+  const SinusoidalReference ref = fast_figure8();
+  const double dt = 1e-4, horizon = 1.0;
+  const model::Integrator integrator(vehicle, dt);
+  model::State x = state_from(flat_state(ref.at(0.0), vehicle));
+  double worst_position = 0.0, worst_angle = 0.0;
+  const int steps = static_cast<int>(std::lround(horizon / dt));
+  for (int k = 0; k < steps; ++k) {
+    // Speeds at the step's midpoint, held over it (second order in dt).
+    const FlatState mid = flat_state(ref.at((k + 0.5) * dt), vehicle);
+    // Without motor lag a rotor is at its set-point at once; model::Integrator's first RK
+    // stage uses the state's previous speeds even then (an O(dt) lag; reported), so set them.
+    x.rotor_speeds = mid.rotor_speeds;
+    x = integrator.step(x, {mid.rotor_speeds});
+    const FlatState s = flat_state(ref.at((k + 1) * dt), vehicle);
+    worst_position = std::max(worst_position, (x.position - s.flat.position).norm());
+    worst_angle = std::max(worst_angle, math::rotation_angle(x.R_WB.transpose() * s.R_WB));
+  }
+  std::printf("  open loop over %.1f s: position error %.3g m, attitude error %.3g rad\n", horizon,
+              worst_position, worst_angle);
+  // Open loop is unstable (an attitude error integrates twice into position), yet with the
+  // exact inputs the drift is only the integrator's and the hold's error, second order in dt
+  // (measured: 2.0e-6, 5.0e-7, 1.3e-7 m at dt = 2e-4, 1e-4, 5e-5 s). The small-angle
+  // shortcut for r, or a wrong sign in any moment, gives centimetres or more.
+  EXPECT_LT(worst_position, 2e-6);
+  EXPECT_LT(worst_angle, 1e-6);
+}
+
+// control::reference_attitude derives omega and omega' on its own (control/geometric.cpp).
+TEST(FlatnessDynamics, AgreesWithTheControllersOwnReferenceRates) {
+  const model::Vehicle vehicle = model::preset("hummingbird");
+  std::mt19937_64 gen(3);
+  double worst = 0.0;
+  for (int trial = 0; trial < 500; ++trial) {
+    const testing::SinusoidTrajectory traj = testing::SinusoidTrajectory::random(gen, 1.0, 4.0);
+    const FlatOutput f = traj.at(2.0);
+    const FlatState s = flat_state(f, vehicle);
+    control::Reference r;
+    r.position = f.position;
+    r.velocity = f.velocity;
+    r.acceleration = f.acceleration;
+    r.jerk = f.jerk;
+    r.snap = f.snap;
+    r.yaw = f.yaw;
+    r.yaw_rate = f.yaw_rate;
+    r.yaw_acceleration = f.yaw_acceleration;
+    const control::ReferenceAttitude a = control::reference_attitude(r, vehicle.gravity());
+    worst = std::max({worst, (a.attitude.R_des - s.R_WB).norm(),
+                      (a.omega - s.omega_B).norm() / std::max(1.0, s.omega_B.norm()),
+                      (a.omega_dot - s.omega_dot_B).norm() / std::max(1.0, s.omega_dot_B.norm())});
+  }
+  std::printf("  largest difference from control::reference_attitude: %.3g\n", worst);
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(FlatnessDynamics, ClosedLoopFeedForwardCutsTheTrackingError) {
+  const model::Vehicle vehicle = model::preset("plus");
+  const SinusoidalReference ref = fast_figure8();
+  const double physics_dt = 5e-4, control_dt = 2e-3, duration = ref.period;
+  const model::Integrator integrator(vehicle, physics_dt);
+  const auto fly = [&](bool feed_forward) {
+    control::GeometricOptions options;
+    options.feed_forward = feed_forward;
+    const control::GeometricController controller(vehicle, {}, options);
+    model::State x = state_from(flat_state(ref.at(0.0), vehicle));
+    double worst = 0.0;
+    const int control_steps = static_cast<int>(std::lround(duration / control_dt));
+    const int substeps = static_cast<int>(std::lround(control_dt / physics_dt));
+    for (int k = 0; k < control_steps; ++k) {
+      const FlatState s = flat_state(ref.at(k * control_dt), vehicle);
+      control::Reference r;
+      r.position = s.flat.position;
+      r.velocity = s.flat.velocity;
+      r.acceleration = s.flat.acceleration;
+      r.jerk = s.flat.jerk;
+      r.snap = s.flat.snap;
+      r.yaw = s.flat.yaw;
+      r.yaw_rate = s.flat.yaw_rate;
+      r.yaw_acceleration = s.flat.yaw_acceleration;
+      r.has_body_rates = true;
+      r.omega_des = s.omega_B;
+      r.omega_dot_des = s.omega_dot_B;
+      worst = std::max(worst, (x.position - s.flat.position).norm());
+      const model::RotorSpeedCommand w{
+          model::rotor_speed_setpoints(vehicle, controller.compute(x, r))};
+      for (int i = 0; i < substeps; ++i) x = integrator.step(x, w);
+    }
+    return worst;
+  };
+  const double with = fly(true), without = fly(false);
+  std::printf(
+      "  figure eight, period %.1f s: max position error %.3g m with the flatness "
+      "feed-forward, %.3g m without\n",
+      ref.period, with, without);
+  // Measured: 0.88 mm with, 40 mm without (plus preset: no motor lag, default gains).
+  EXPECT_LT(with, 2e-3);
+  EXPECT_LT(with, 0.1 * without);
+}
+
+}  // namespace
+}  // namespace flatflight::flatness
