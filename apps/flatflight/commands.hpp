@@ -12,5 +12,6 @@ int cmd_sim(const Arguments& args);    // open-loop and scenario simulation
 int cmd_flat(const Arguments& args);   // sample a trajectory through the flatness map
 int cmd_plan(const Arguments& args);   // minimum-snap planning through waypoints
 int cmd_basin(const Arguments& args);  // Monte Carlo basin of attraction
+int cmd_fly(const Arguments& args);    // plan, check and fly a trajectory (the main job)
 
 }  // namespace flatflight::cli

@@ -70,7 +70,7 @@ TEST(CliSim, BadFlagsGiveOneClearLineAndANonZeroExit) {
       {"sim --vehicle crazyflie --bogus 3", "unknown option --bogus"},
       {"sim --vehicle crazyflie --rotor-speeds 1,2,3,4 --duration 1 --out /nonexistent/dir/x.csv",
        "cannot write /nonexistent/dir/x.csv"},
-      {"fly", "unknown command 'fly'"},
+      {"hover", "unknown command 'hover'"},
   };
   for (const Case& c : cases) {
     const auto r = run_cli(c.args);

@@ -1,0 +1,154 @@
+#pragma once
+// The geometric tracking controller on SE(3) [Lee10, MK11] (math.md, "Geometric controller"):
+//
+//   r''_des = r''_T + K_v (v_T - v) + K_p (r_T - r),   t = m (r''_des + g e3),  u1 = t . R e3
+//   R_des = [b2_des x b3_des, b2_des, b3_des],  b3_des = t/|t|,  b2_des = b3_des x c / |.|,
+//   c = [cos psi_T, sin psi_T, 0]
+//   u2 = w x J w - J (K_R e_R + K_w e_w) - J (hat(w) R^T R_des w_des - R^T R_des w'_des)
+//
+// with e_w = w - R^T R_des w_des. Gains are diagonal. Attitude gains are J-scaled (the seed,
+// K_R in 1/s^2 and K_w in 1/s) by default, or unscaled ([Lee10], N m and N m s) if chosen.
+//
+// Singular points, each with a defined behaviour (never NaN):
+// - free fall, |t| < kFreeFallThrust * m g: b3_des is taken as the current thrust axis R e3
+//   (no attitude is demanded that the thrust could not use), and u1 = t . R e3 as always
+//   (then shaped by GeometricOptions::min_thrust_ratio and attitude_priority);
+// - b3_des parallel to the heading c = [cos psi, sin psi, 0], |b3_des x c| < kHeadingSingular:
+//   b2_des is the projection of y_c = e3 x c = [-sin psi, cos psi, 0] onto the plane normal
+//   to b3_des, which is the limit of the regular formula as b3_des tilts towards c from above.
+// Without reference body rates the feed-forward w_des, w'_des is derived exactly from the
+// reference's acceleration, jerk, snap and yaw derivatives (reference_attitude).
+#include <array>
+
+#include "flatflight/control/reference.hpp"
+#include "flatflight/model/state.hpp"
+
+namespace flatflight::control {
+
+inline constexpr double kFreeFallThrust = 1e-6;   // |t| / (m g) below which b3_des is undefined
+inline constexpr double kHeadingSingular = 1e-6;  // |b3_des x c| below which b2_des is undefined
+
+enum class AttitudeErrorForm {
+  kVee,        // [Lee10]: e_R = 1/2 (R_des^T R - R^T R_des)^vee
+  kRodrigues,  // the seed: R^T R_des = exp(theta hat(a)), e_R = -theta a
+};
+
+enum class AttitudeGainScaling {
+  kInertiaScaled,  // the seed: moment -J (K_R e_R + K_w e_w); K_R in 1/s^2, K_w in 1/s
+  kUnscaled,       // [Lee10]: moment -(K_R e_R + K_w e_w);    K_R in N m,  K_w in N m s
+};
+
+struct GeometricGains {
+  Vector3d position = Vector3d(16.0, 16.0, 16.0);     // K_p, 1/s^2
+  Vector3d velocity = Vector3d(5.6, 5.6, 5.6);        // K_v, 1/s
+  Vector3d attitude = Vector3d(400.0, 400.0, 150.0);  // K_R
+  Vector3d rate = Vector3d(40.0, 40.0, 25.0);         // K_w
+  AttitudeGainScaling scaling = AttitudeGainScaling::kInertiaScaled;
+};
+
+struct GeometricOptions {
+  AttitudeErrorForm error_form = AttitudeErrorForm::kVee;
+  // Lee's full feed-forward (the w_des, w'_des terms); off gives the plain PD attitude law.
+  bool feed_forward = true;
+  // Floor on the collective thrust, as a fraction of m g: u1 = max(t . R e3, ratio m g).
+  // Past 90 degrees of tilt t . R e3 is negative; rotors cannot reverse, so the mixer clamps
+  // every rotor to its minimum and no moment is left to turn the vehicle back: it stays
+  // inverted for ever (docs/control.md, measured). The floor keeps attitude authority.
+  // 0 (the default) gives the pure projection of [Lee10]; attitude_priority below is the
+  // better cure, this floor is kept for comparison.
+  double min_thrust_ratio = 0.0;
+  // Attitude priority: move u1 into the range of collective thrusts for which the whole u2
+  // fits within the rotors' force limits (ThrustRange), or to its middle when no thrust
+  // does. The vehicle's mixer puts thrust first; near saturation (a recovery from a large
+  // tilt that has built up a position error) that leaves no moment to stop the rotation,
+  // and the vehicle tumbles past its target (measured in docs/control.md).
+  bool attitude_priority = true;
+};
+
+// The collective thrusts for which a moment u2 is producible within the rotor limits.
+class ThrustRange {
+ public:
+  explicit ThrustRange(const model::Vehicle& vehicle);
+  // u1 clamped to [lo(u2), hi(u2)]; the middle of the interval when it is empty.
+  double clamp(double u1, const Vector3d& u2) const;
+
+ private:
+  struct Row {
+    double inverse_per_newton = 0.0;          // 1 / (force per newton of collective thrust)
+    std::array<double, 3> per_moment{};       // force per N m of each moment
+    double force_min = 0.0, force_max = 0.0;  // N
+  };
+  std::array<Row, model::kMaxRotors> rows_{};
+  int count_ = 0;
+};
+
+// Desired attitude for a desired force direction and yaw, with the singular cases above.
+struct DesiredAttitude {
+  Matrix3d R_des = Matrix3d::Identity();
+  bool free_fall = false;         // |t| was below kFreeFallThrust m g
+  bool heading_singular = false;  // b3_des was parallel to the heading vector
+};
+// `force` is t (any positive multiple works); `current_b3` is used in free fall.
+DesiredAttitude desired_attitude(const Vector3d& force, double yaw, const Vector3d& current_b3,
+                                 double free_fall_threshold);
+
+// The reference's own attitude R_T (from t_T = a_T + g e3 and yaw) and its exact body rates
+// and accelerations, in the R_T body frame, from jerk, snap, yaw rate and yaw acceleration.
+// Uses b2 . c = 0 for the yaw rate (not the approximation r = psi' e3.b3, math.md).
+struct ReferenceAttitude {
+  DesiredAttitude attitude;
+  Vector3d omega = Vector3d::Zero();
+  Vector3d omega_dot = Vector3d::Zero();
+};
+ReferenceAttitude reference_attitude(const Reference& reference, double gravity);
+
+// e_R in the chosen form, from the attitude R and R_des.
+Vector3d attitude_error(const Matrix3d& R, const Matrix3d& R_des, AttitudeErrorForm form);
+// e_w = w - R^T R_des w_des  [Lee10] (both rates in their own body frames).
+Vector3d angular_velocity_error(const Matrix3d& R, const Vector3d& omega, const Matrix3d& R_des,
+                                const Vector3d& omega_des);
+
+// Everything one evaluation computes, for logs, tests and the basin inequalities.
+struct GeometricOutput {
+  model::Command command;
+  Vector3d force_des = Vector3d::Zero();  // t, N
+  Matrix3d R_des = Matrix3d::Identity();
+  Vector3d omega_des = Vector3d::Zero();  // in the R_des frame
+  Vector3d omega_dot_des = Vector3d::Zero();
+  Vector3d e_R = Vector3d::Zero();
+  Vector3d e_omega = Vector3d::Zero();
+  bool free_fall = false;
+  bool heading_singular = false;
+};
+
+// The attitude law alone: u2 for an attitude target (used by the attitude controller too).
+Vector3d attitude_moment(const Matrix3d& inertia, const GeometricGains& gains,
+                         const GeometricOptions& options, const model::State& state,
+                         const Matrix3d& R_des, const Vector3d& omega_des,
+                         const Vector3d& omega_dot_des, Vector3d* e_R_out = nullptr,
+                         Vector3d* e_omega_out = nullptr);
+
+class GeometricController {
+ public:
+  // Copies what it needs from the vehicle (mass, gravity, J); no hidden state.
+  GeometricController(const model::Vehicle& vehicle, const GeometricGains& gains = {},
+                      const GeometricOptions& options = {});
+
+  model::Command compute(const model::State& state, const Reference& reference) const {
+    return evaluate(state, reference).command;
+  }
+  GeometricOutput evaluate(const model::State& state, const Reference& reference) const;
+
+  const GeometricGains& gains() const { return gains_; }
+  const GeometricOptions& options() const { return options_; }
+  const Matrix3d& inertia() const { return inertia_; }
+
+ private:
+  double mass_, gravity_;
+  Matrix3d inertia_;
+  GeometricGains gains_;
+  GeometricOptions options_;
+  ThrustRange thrust_range_;
+};
+
+}  // namespace flatflight::control

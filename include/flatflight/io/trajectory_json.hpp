@@ -1,0 +1,40 @@
+#pragma once
+// The flatflight JSON trajectory (schema in docs/formats.md): a PiecewisePolynomial written
+// exactly, every double in its shortest round-trip form, so reading a written file gives back
+// bit-identical durations and coefficients.
+//
+//   {"format": "flatflight-trajectory", "version": 1, "dimension": 4, "degree": 7,
+//    "axes": ["x", "y", "z", "yaw"], "durations": [T_0, ...],
+//    "coefficients": [[[c_000, ..., c_007], ...per piece], ...per axis]}
+//
+// coefficients[d][i][j] is the coefficient of tau^j (ascending powers, piece-local time) of
+// axis d on piece i, the PiecewisePolynomial convention.
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "flatflight/trajectory/piecewise_polynomial.hpp"
+
+namespace flatflight::io {
+
+inline constexpr const char* kTrajectoryJsonFormat = "flatflight-trajectory";
+inline constexpr int kTrajectoryJsonVersion = 1;
+
+// Axis names written for a trajectory of this dimension: x y z (3), x y z yaw (4), yaw (1),
+// q0 .. q{n-1} otherwise.
+std::vector<std::string> trajectory_axis_names(int dimension);
+
+std::string format_trajectory_json(const trajectory::PiecewisePolynomial& trajectory);
+
+// Throws InputError naming the field (e.g. "coefficients[1][3]") and the source; syntax
+// errors also name the line. Unknown keys, a wrong format/version, a shape that disagrees with
+// "dimension"/"degree"/"durations", non-positive durations and non-numbers are errors.
+trajectory::PiecewisePolynomial parse_trajectory_json(std::string_view text,
+                                                      const std::string& source = {});
+
+trajectory::PiecewisePolynomial read_trajectory_json(const std::filesystem::path& path);
+void write_trajectory_json(const std::filesystem::path& path,
+                           const trajectory::PiecewisePolynomial& trajectory);
+
+}  // namespace flatflight::io

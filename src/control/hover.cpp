@@ -1,0 +1,42 @@
+#include "flatflight/control/hover.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "flatflight/math/so3.hpp"
+
+namespace flatflight::control {
+
+namespace {
+double wrap_angle(double a) {
+  a = std::remainder(a, 2.0 * std::numbers::pi);
+  return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
+}
+}  // namespace
+
+HoverController::HoverController(const model::Vehicle& vehicle, const HoverGains& gains)
+    : mass_(vehicle.mass()),
+      gravity_(vehicle.gravity()),
+      inertia_(vehicle.inertia()),
+      gains_(gains),
+      thrust_range_(vehicle) {}
+
+model::Command HoverController::compute(const model::State& state, const Reference& ref) const {
+  const Vector3d acc = ref.acceleration +
+                       gains_.velocity.cwiseProduct(ref.velocity - state.velocity) +
+                       gains_.position.cwiseProduct(ref.position - state.position);
+  double u1 = mass_ * (gravity_ + acc.z());
+  const double s = std::sin(ref.yaw), c = std::cos(ref.yaw);
+  const double phi_des = (acc.x() * s - acc.y() * c) / gravity_;
+  const double theta_des = (acc.x() * c + acc.y() * s) / gravity_;
+  const math::EulerZXY e = math::euler_zxy_from_rotation(state.R_WB);
+  const Vector3d& w = state.omega_B;
+  const Vector3d angle_error(phi_des - e.roll, theta_des - e.pitch, wrap_angle(ref.yaw - e.yaw));
+  const Vector3d rate_error(-w.x(), -w.y(), ref.yaw_rate - w.z());
+  const Vector3d u2 =
+      inertia_ * (gains_.angle.cwiseProduct(angle_error) + gains_.rate.cwiseProduct(rate_error));
+  if (gains_.attitude_priority) u1 = thrust_range_.clamp(u1, u2);
+  return model::Command::thrust_moment(u1, u2);
+}
+
+}  // namespace flatflight::control

@@ -1,0 +1,67 @@
+#include "flatflight/io/trajectory_files.hpp"
+
+#include "csv_text.hpp"
+#include "flatflight/error.hpp"
+#include "flatflight/io/atomic_file.hpp"
+#include "flatflight/io/crazyflie_csv.hpp"
+#include "flatflight/io/samples_csv.hpp"
+#include "flatflight/io/trajectory_json.hpp"
+
+namespace flatflight::io {
+
+TrajectoryFormat parse_trajectory_format(const std::string& name) {
+  if (name == "json") return TrajectoryFormat::json;
+  if (name == "crazyflie") return TrajectoryFormat::crazyflie;
+  if (name == "samples") return TrajectoryFormat::samples;
+  throw InputError("format", "expected json, crazyflie or samples, got '" + name + "'");
+}
+
+std::string to_string(TrajectoryFormat format) {
+  switch (format) {
+    case TrajectoryFormat::json:
+      return "json";
+    case TrajectoryFormat::crazyflie:
+      return "crazyflie";
+    case TrajectoryFormat::samples:
+      return "samples";
+  }
+  return "unknown";
+}
+
+trajectory::PiecewisePolynomial read_trajectory(const std::filesystem::path& path) {
+  const std::string text = read_file(path);
+  const std::string source = path.string();
+  const std::string_view body = detail::trim(text);
+  if (path.extension() == ".json" || (!body.empty() && body.front() == '{')) {
+    return parse_trajectory_json(text, source);
+  }
+  const std::string_view first_line = detail::trim(body.substr(0, body.find('\n')));
+  if (first_line.substr(0, 2) == "t,") {
+    throw InputError("file",
+                     "holds trajectory samples (header t,x,y,z,...), not pieces: it cannot be "
+                     "read back as a trajectory",
+                     source, 1);
+  }
+  return parse_crazyflie_csv(text, source);
+}
+
+std::vector<std::string> write_trajectory(const std::filesystem::path& path,
+                                          const trajectory::PiecewisePolynomial& trajectory,
+                                          TrajectoryFormat format,
+                                          const TrajectoryWriteOptions& options) {
+  std::vector<std::string> warnings;
+  switch (format) {
+    case TrajectoryFormat::json:
+      write_file_atomically(path, format_trajectory_json(trajectory));
+      break;
+    case TrajectoryFormat::crazyflie:
+      write_file_atomically(path, format_crazyflie_csv(trajectory, &warnings));
+      break;
+    case TrajectoryFormat::samples:
+      write_file_atomically(path, format_samples_csv(trajectory, options.sample_rate));
+      break;
+  }
+  return warnings;
+}
+
+}  // namespace flatflight::io
