@@ -29,8 +29,12 @@ RotorVector rotor_speed_setpoints(const Vehicle& vehicle, const Command& command
 RigidBodyDerivative rigid_body_derivative(const Vehicle& vehicle, const State& s,
                                           const RotorVector& rotor_speeds,
                                           const Disturbance& d) {
+  return rigid_body_derivative(vehicle, s, vehicle.wrench_from_speeds(rotor_speeds), d);
+}
+
+RigidBodyDerivative rigid_body_derivative(const Vehicle& vehicle, const State& s,
+                                          const Vector4d& wrench, const Disturbance& d) {
   const VehicleParams& p = vehicle.params();
-  const Vector4d wrench = vehicle.wrench_from_speeds(rotor_speeds);
   Vector3d force_B(0.0, 0.0, wrench[0]);
   if (!p.linear_drag.isZero() || !p.quadratic_drag.isZero()) {
     const Vector3d v_B = s.R_WB.transpose() * s.velocity;
@@ -95,10 +99,14 @@ State Integrator::step(const State& s0, const RotorSpeedCommand& command,
   const RotorVector w_half = w_cmd + decay_half_.cwiseProduct(s0.rotor_speeds - w_cmd);
   const RotorVector w_full = w_cmd + decay_full_.cwiseProduct(s0.rotor_speeds - w_cmd);
 
-  const RigidBodyDerivative k1 = rigid_body_derivative(v, s0, w0, disturbance);
-  const RigidBodyDerivative k2 = rigid_body_derivative(v, advance(s0, k1, 0.5 * h), w_half, disturbance);
-  const RigidBodyDerivative k3 = rigid_body_derivative(v, advance(s0, k2, 0.5 * h), w_half, disturbance);
-  const RigidBodyDerivative k4 = rigid_body_derivative(v, advance(s0, k3, h), w_full, disturbance);
+  // The rotor wrench depends on the stage time only: three evaluations serve four stages.
+  const Vector4d u0 = v.wrench_from_speeds(w0);
+  const Vector4d u_half = v.wrench_from_speeds(w_half);
+  const Vector4d u_full = v.wrench_from_speeds(w_full);
+  const RigidBodyDerivative k1 = rigid_body_derivative(v, s0, u0, disturbance);
+  const RigidBodyDerivative k2 = rigid_body_derivative(v, advance(s0, k1, 0.5 * h), u_half, disturbance);
+  const RigidBodyDerivative k3 = rigid_body_derivative(v, advance(s0, k2, 0.5 * h), u_half, disturbance);
+  const RigidBodyDerivative k4 = rigid_body_derivative(v, advance(s0, k3, h), u_full, disturbance);
 
   const double c = h / 6.0;
   State s;

@@ -138,7 +138,14 @@ RotorVector Vehicle::forces_from_speeds(const RotorVector& speeds) const {
 }
 
 Vector4d Vehicle::wrench_from_speeds(const RotorVector& speeds) const {
-  return allocation_ * forces_from_speeds(speeds);
+  // One pass, no temporary rotor vector: this runs three times per physics step.
+  Vector4d wrench = Vector4d::Zero();
+  for (Eigen::Index i = 0; i < speeds.size(); ++i) {
+    const double force =
+        params_.rotors[static_cast<std::size_t>(i)].thrust_coefficient * speeds[i] * speeds[i];
+    wrench += force * allocation_.col(i);
+  }
+  return wrench;
 }
 
 RotorVector Vehicle::speeds_from_forces(const RotorVector& forces) const {

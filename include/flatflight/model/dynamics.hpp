@@ -38,6 +38,10 @@ struct RigidBodyDerivative {
 RigidBodyDerivative rigid_body_derivative(const Vehicle& vehicle, const State& state,
                                           const RotorVector& rotor_speeds,
                                           const Disturbance& disturbance);
+// The same with the rotors' wrench [u1; u2] already computed.
+RigidBodyDerivative rigid_body_derivative(const Vehicle& vehicle, const State& state,
+                                          const Vector4d& rotor_wrench,
+                                          const Disturbance& disturbance);
 
 // A fixed-step integrator for one vehicle; precomputes the motor-lag decay for its step.
 class Integrator {
