@@ -92,6 +92,11 @@ void validate(const VehicleParams& p) {
     require_positive(r.max_speed, f + "max_speed");
     if (!(r.max_speed > r.min_speed)) throw InputError(f + "max_speed", "must exceed min_speed");
     require_non_negative(r.motor_time_constant, f + "motor_time_constant");
+    if (!std::isfinite(r.thrust_coefficient * r.max_speed * r.max_speed) ||
+        !std::isfinite(r.moment_coefficient * r.max_speed * r.max_speed)) {
+      throw InputError(f + "thrust_coefficient",
+                       "with max_speed gives an infinite rotor force or moment (kF w_max^2)");
+    }
   }
   const AllocationMatrix A = build_allocation(p.rotors);
   const Eigen::MatrixXd A_dense = A;
@@ -165,12 +170,24 @@ RotorVector Vehicle::forces_from_wrench(double u1, const Vector3d& u2) const {
   return allocation_inverse_ * Vector4d(u1, u2.x(), u2.y(), u2.z());
 }
 
-MixResult Vehicle::mix(double u1, const Vector3d& u2) const {
+MixResult Vehicle::mix(double u1_request, const Vector3d& u2_request) const {
+  // Requests far beyond anything the rotors give saturate to the same forces as a request
+  // of bounded size in the same direction; bound them first so that the inverse allocation
+  // cannot overflow (a moment near DBL_MAX gave inf - inf). Non-finite parts count as zero.
+  const double reach = 1e6 * (1.0 + force_max_.sum()) *
+                       (1.0 + allocation_.bottomRows<3>().cwiseAbs().maxCoeff());
+  const bool finite_request = std::isfinite(u1_request) && u2_request.allFinite();
+  const double u1 = std::isfinite(u1_request) ? std::clamp(u1_request, -reach, reach) : 0.0;
+  Vector3d u2 = u2_request.unaryExpr([](double x) { return std::isfinite(x) ? x : 0.0; });
+  const double roll_pitch_size = std::hypot(u2.x(), u2.y());  // no overflow near DBL_MAX
+  if (roll_pitch_size > reach) u2.head<2>() *= reach / roll_pitch_size;
+  u2.z() = std::clamp(u2.z(), -reach, reach);
+
   MixResult out;
   out.forces = forces_from_wrench(u1, u2);
   const bool inside = ((out.forces - force_min_).minCoeff() >= 0.0) &&
                       ((force_max_ - out.forces).minCoeff() >= 0.0);
-  if (inside) {
+  if (inside && finite_request) {
     out.achieved = Vector4d(u1, u2.x(), u2.y(), u2.z());
     return out;
   }
