@@ -104,6 +104,19 @@ trajectory::PiecewisePolynomial parse_trajectory_json(std::string_view text,
     std::string what = e.what();
     if (const auto p = what.find("syntax error"); p != std::string::npos) what = what.substr(p);
     throw InputError("json", what, source, line_of_byte(text, e.byte > 0 ? e.byte - 1 : 0));
+  } catch (const json::exception& e) {
+    // A number that overflows a double (out_of_range.406, "number overflow parsing '1e999'"):
+    // no offset is given, so find the quoted literal in the text for the line.
+    const std::string what = e.what();
+    int line = 0;
+    const auto q0 = what.find('\'');
+    const auto q1 = q0 == std::string::npos ? q0 : what.find('\'', q0 + 1);
+    if (q1 != std::string::npos && q1 > q0 + 1) {
+      const auto at = text.find(what.substr(q0 + 1, q1 - q0 - 1));
+      if (at != std::string_view::npos) line = line_of_byte(text, at);
+    }
+    const auto p = what.find("] ");
+    throw InputError("json", p == std::string::npos ? what : what.substr(p + 2), source, line);
   }
   if (!doc.is_object()) throw InputError("json", "expected an object at the top level", source);
 

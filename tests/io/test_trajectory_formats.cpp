@@ -142,6 +142,8 @@ TEST(TrajectoryJson, MalformedFilesNameTheFieldAndLine) {
       {replace("\"durations\": [", "\"extra\": 1, \"durations\": ["), "extra", 0},
       {replace("\"durations\": [", "\"durations\": [\"a\", "), "durations[0]", 0},
       {good.substr(0, good.size() / 2), "json", 0},
+      // A number beyond a double: nlohmann reports out_of_range, not a syntax error.
+      {replace("\"durations\": [", "\"durations\": [1e999, "), "json", 7},
       // The missing comma ends line 4; the parser meets the unexpected key on line 5.
       {replace("\"dimension\": 3,", "\"dimension\": 3"), "json", 5},
   };
