@@ -392,6 +392,14 @@ void solve_minimum_derivative(const MinimumDerivativeProblem& problem,
   }
   out.cost = 0.0;
   for (double c : out.cost_per_axis) out.cost += c;
+  // The cost is a sum of squares of the top coefficients: when anything overflowed (or went
+  // NaN) it is not finite, so this one check guards every coefficient without another pass.
+  if (!std::isfinite(out.cost)) {
+    out.trajectory = PiecewisePolynomial();
+    throw InputError("waypoints",
+                     "the minimum-derivative solution overflows double precision: the "
+                     "waypoints are too large or too far apart for these durations");
+  }
 }
 
 MinimumDerivativeSolution solve_minimum_derivative(const MinimumDerivativeProblem& problem,
