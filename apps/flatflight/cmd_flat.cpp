@@ -141,7 +141,8 @@ int cmd_flat(const Arguments& argv) {
   std::printf("feasibility on [0, %s] s for the %s: %s\n",
               io::format_double(polynomial ? available : duration).c_str(), vehicle.name().c_str(),
               report.describe().c_str());
-  return 0;
+  // The samples are written either way; exit 3 says the vehicle cannot fly them.
+  return report.feasible ? 0 : 3;
 }
 
 }  // namespace flatflight::cli

@@ -156,6 +156,11 @@ int cmd_fly(const Arguments& argv) {
                  result.message.c_str());
     return 1;
   }
+  if (!feasibility.feasible) {
+    std::fprintf(stderr, "flatflight fly: error: the trajectory is beyond the %s's limits: %s\n",
+                 vehicle.name().c_str(), feasibility.describe().c_str());
+    return 3;  // flown and written anyway: the log shows what the limits did
+  }
   return 0;
 }
 

@@ -86,15 +86,6 @@ int cmd_plan(const Arguments& argv) {
     }
   }
   const PlannedTrajectory plan = plan_waypoints(file, order);
-  // Durations far too short for the distances overflow doubles: refuse rather than write NaN.
-  bool finite = std::isfinite(plan.cost);
-  for (const double c : plan.trajectory.coefficients()) finite = finite && std::isfinite(c);
-  if (!finite) {
-    throw InputError("durations",
-                     "the planned trajectory overflows double precision (durations too short "
-                     "for these distances)",
-                     file.source);
-  }
   const trajectory::PiecewisePolynomial& traj = plan.trajectory;
 
   std::optional<trajectory::RefitResult> refit;

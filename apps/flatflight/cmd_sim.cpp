@@ -73,6 +73,15 @@ int cmd_sim(const Arguments& argv) {
   if (!(physics_dt > 0.0) || physics_dt > duration) {
     throw UsageError("--physics-dt: must be positive and at most the duration");
   }
+  // Bounded so that a typo cannot ask for more memory than the machine has.
+  if (duration / physics_dt > 1e9) {
+    throw UsageError("--duration: " + std::to_string(duration) + " s at a physics step of " +
+                     std::to_string(physics_dt) + " s is more than 1e9 steps");
+  }
+  if (duration * rate > 1e7) {
+    throw UsageError("--duration: " + std::to_string(duration) + " s at --rate " +
+                     std::to_string(rate) + " Hz is more than 1e7 log samples");
+  }
   const std::string out = args.string("out");
 
   model::State initial;

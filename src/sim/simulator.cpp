@@ -61,9 +61,20 @@ Result simulate(std::vector<Agent>& agents, const Options& o) {
   if (agents.empty()) throw InputError("agents", "at least one vehicle is needed");
 
   const double dt = o.physics_dt;
+  if (o.duration / dt > 1e12) {
+    throw InputError("duration", "asks for more than 1e12 physics steps of " +
+                                     std::to_string(dt) + " s");
+  }
   const long steps = std::max(1L, std::lround(o.duration / dt));
+  // A log period longer than the run logs t = 0 only (and never overflows lround).
+  const double log_period_steps = o.log_rate > 0.0 ? 1.0 / (o.log_rate * dt) : 0.0;
   const long log_every =
-      o.log_rate > 0.0 ? std::max(1L, std::lround(1.0 / (o.log_rate * dt))) : 0L;
+      o.log_rate <= 0.0 ? 0L
+      : log_period_steps > static_cast<double>(steps) ? steps + 1
+                                                      : std::max(1L, std::lround(log_period_steps));
+  if (log_every > 0 && static_cast<double>(steps) / static_cast<double>(log_every) > 1e8) {
+    throw InputError("log_rate", "asks for more than 1e8 log samples per vehicle");
+  }
 
   std::vector<Running> run;
   run.reserve(agents.size());

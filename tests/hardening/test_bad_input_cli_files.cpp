@@ -162,7 +162,7 @@ TEST(BadCliFiles, InfeasibleTrajectoryNamesTimeAndRotor) {
 }
 
 // The catalogue asks for a non-zero exit here; flat and fly report it and exit 0.
-TEST(BadCliFiles, DISABLED_InfeasibleTrajectoryExitsNonZero) {
+TEST(BadCliFiles, InfeasibleTrajectoryExitsNonZero) {
   const std::string fast = file("fast3.csv", "t,x,y,z\n0,0,0,1\n0.3,3,0,1\n");
   const std::string traj = (dir() / "fast3.json").string();
   ASSERT_EQ(run_cli("plan " + fast + " --out " + traj).exit_code, 0);
@@ -176,7 +176,7 @@ TEST(BadCliFiles, DISABLED_InfeasibleTrajectoryExitsNonZero) {
 // apps/flatflight/cmd_sim.cpp + src/sim/simulator.cpp: a duration or rate that asks for an
 // impossible number of samples ends in "error: std::bad_alloc" (an abort under ASan), and a
 // tiny --rate overflows lround() and logs every step instead of once.
-TEST(BadCliFiles, DISABLED_SimRefusesHugeSampleCounts) {
+TEST(BadCliFiles, SimRefusesHugeSampleCounts) {
   const auto r = run_cli("sim --vehicle crazyflie --rotor-speeds 1,1,1,1 --duration 1e12 --out " +
                          (dir() / "big.csv").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -189,7 +189,7 @@ TEST(BadCliFiles, DISABLED_SimRefusesHugeSampleCounts) {
 }
 
 // src/io/trajectory_json.cpp (see test_known_issues.cpp), as a user meets it.
-TEST(BadCliFiles, DISABLED_JsonNumberOverflowNamesTheFile) {
+TEST(BadCliFiles, JsonNumberOverflowNamesTheFile) {
   const std::string over =
       file("over.json", R"({"format": "flatflight-trajectory", "version": 1, )"
                         R"("durations": [1], "coefficients": [[[0, 1e999]]]})");

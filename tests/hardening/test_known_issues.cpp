@@ -18,7 +18,7 @@ namespace {
 
 // src/io/trajectory_json.cpp: nlohmann::json throws out_of_range.406 (not parse_error) for a
 // number that overflows a double; it escapes as a std::exception without field or line.
-TEST(KnownIssues, DISABLED_JsonNumberOverflowIsAnInputError) {
+TEST(KnownIssues, JsonNumberOverflowIsAnInputError) {
   const std::string text =
       R"({"format": "flatflight-trajectory", "version": 1, "dimension": 1, "degree": 1,)"
       "\n"
@@ -55,7 +55,7 @@ TEST(KnownIssues, IntegratorKeepsRotationAtLargeBodyRates) {
 // src/model/vehicle.cpp (found by fuzz_vehicle): a moment request near DBL_MAX (1.6e308)
 // overflows in the inverse allocation (inf - inf) and the mixer returns NaN rotor forces,
 // against its contract (forces within [force_min, force_max]). Requests up to 1e300 are fine.
-TEST(KnownIssues, DISABLED_MixerOverflowsNearDblMax) {
+TEST(KnownIssues, MixerOverflowsNearDblMax) {
   const model::Vehicle v = model::preset("crazyflie");
   for (const double m : {1e300, 1.6e308, 1.7976931348623157e308}) {
     const model::MixResult r = v.mix(0.3, Eigen::Vector3d(0.0, -m, 0.0));
@@ -65,6 +65,17 @@ TEST(KnownIssues, DISABLED_MixerOverflowsNearDblMax) {
       EXPECT_LE(r.forces[i], v.force_max()[i]);
     }
   }
+}
+
+// src/model/vehicle.cpp (found by fuzz_vehicle, regression-force-overflow): validate()
+// accepts kF = 1.6e308 with a finite max speed, and force_max = kF w^2 is then +inf.
+// Wanted: InputError naming rotors[i].thrust_coefficient (or max_speed).
+TEST(KnownIssues, VehicleRejectsOverflowingForceRange) {
+  model::VehicleParams p = model::preset_params("crazyflie");
+  p.rotors[1].thrust_coefficient = 1.6143989328763541e308;
+  const Thrown t = thrown_by([&] { model::Vehicle v(p); });
+  EXPECT_EQ(t.kind, "InputError");
+  EXPECT_EQ(t.field.rfind("rotors[1].", 0), 0u) << t.what;
 }
 
 // The enabled counterpart: huge but not extreme requests saturate cleanly.
@@ -87,7 +98,7 @@ TEST(KnownIssues, MixerSaturatesHugeRequests) {
 // finite but huge waypoints give an infinite cost from ~1e155 and NaN coefficients from
 // ~1e300, with no InputError ("never NaN"). Wanted: InputError("waypoints", ...) or a
 // finite result.
-TEST(KnownIssues, DISABLED_SolverHugeWaypointsNeverNaN) {
+TEST(KnownIssues, SolverHugeWaypointsNeverNaN) {
   for (const double v : {1e200, 1e300, 7.12e307}) {
     Eigen::MatrixXd w = Eigen::MatrixXd::Zero(1, 6);
     w(0, 1) = v;
