@@ -1,5 +1,5 @@
 // Physics steps per second for one vehicle: RK4 with exact motor lag at the rotorpy
-// Crazyflie parameters (the crazyflie preset), tumbling so no branch is trivially skipped.
+// Crazyflie parameters (the crazyflie preset), tumbling so nothing is trivially zero.
 #include <benchmark/benchmark.h>
 
 #include "flatflight/model/dynamics.hpp"
@@ -11,8 +11,9 @@ static void BM_PhysicsStepRk4(benchmark::State& st) {
   const model::Vehicle v = model::preset("crazyflie");
   model::State s = model::hover_state(v);
   s.omega_B = Eigen::Vector3d(1.0, -2.0, 0.5);
-  model::RotorSpeedCommand cmd{v.hover_rotor_speeds()};
-  cmd.speeds[0] *= 1.01;
+  // Balanced rotors: the body tumbles at a bounded rate for ever (an unbalanced command
+  // would spin it up without bound over millions of iterations).
+  const model::RotorSpeedCommand cmd{v.hover_rotor_speeds()};
   const model::Integrator integrator(v, 5e-4);
   for (auto _ : st) {
     s = integrator.step(s, cmd);
