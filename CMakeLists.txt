@@ -27,8 +27,11 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
-set(FLATFLIGHT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
-  -Wno-restrict)  # GCC 12 false positives on std::string concatenation (GCC PR105329)
+set(FLATFLIGHT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 false positives on std::string concatenation (GCC PR105329).
+  list(APPEND FLATFLIGHT_WARNINGS -Wno-restrict)
+endif()
 if(FLATFLIGHT_WERROR)
   list(APPEND FLATFLIGHT_WARNINGS -Werror)
 endif()

@@ -169,6 +169,12 @@ void solve_standard_generic(const MinimumDerivativeProblem& problem,
 // The three axes of one unknown side by side in a 4-lane vector (lane 3 unused, kept 0).
 typedef double v4 __attribute__((vector_size(32), aligned(32)));
 typedef long long m4 __attribute__((vector_size(32)));
+// Two-vector shuffle: GCC's __builtin_shuffle, clang's __builtin_shufflevector.
+#if defined(__clang__)
+#define FF_SHUFFLE(a, b, i0, i1, i2, i3) __builtin_shufflevector(a, b, i0, i1, i2, i3)
+#else
+#define FF_SHUFFLE(a, b, i0, i1, i2, i3) __builtin_shuffle(a, b, m4{i0, i1, i2, i3})
+#endif
 
 struct alignas(32) SnapRecord {
   v4 z[3];         // S_j^-1 y_j, then u_j: [derivative 1..3] x axes
@@ -302,13 +308,13 @@ struct alignas(32) SnapRecord {
     double* dst = coefficients + static_cast<std::size_t>(i) * 24;
     for (int h = 0; h < 2; ++h) {
       const v4* o = out + 4 * h;
-      const v4 t0 = __builtin_shuffle(o[0], o[1], m4{0, 4, 2, 6});
-      const v4 t1 = __builtin_shuffle(o[0], o[1], m4{1, 5, 3, 7});
-      const v4 t2 = __builtin_shuffle(o[2], o[3], m4{0, 4, 2, 6});
-      const v4 t3 = __builtin_shuffle(o[2], o[3], m4{1, 5, 3, 7});
-      const v4 rows[3] = {__builtin_shuffle(t0, t2, m4{0, 1, 4, 5}),
-                          __builtin_shuffle(t1, t3, m4{0, 1, 4, 5}),
-                          __builtin_shuffle(t0, t2, m4{2, 3, 6, 7})};
+      const v4 t0 = FF_SHUFFLE(o[0], o[1], 0, 4, 2, 6);
+      const v4 t1 = FF_SHUFFLE(o[0], o[1], 1, 5, 3, 7);
+      const v4 t2 = FF_SHUFFLE(o[2], o[3], 0, 4, 2, 6);
+      const v4 t3 = FF_SHUFFLE(o[2], o[3], 1, 5, 3, 7);
+      const v4 rows[3] = {FF_SHUFFLE(t0, t2, 0, 1, 4, 5),
+                          FF_SHUFFLE(t1, t3, 0, 1, 4, 5),
+                          FF_SHUFFLE(t0, t2, 2, 3, 6, 7)};
       for (int d = 0; d < 3; ++d) __builtin_memcpy(dst + d * 8 + 4 * h, &rows[d], sizeof(v4));
     }
     // Cost: q^(4)(s) = sum_p dd_p s^p, dd_p = c_{p+4} (p+4)!/p!, in shifted Legendre

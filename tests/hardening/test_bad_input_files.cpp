@@ -239,7 +239,7 @@ TEST(BadFiles, NotUtf8) {
   EXPECT_EQ(crazyflie(kCrazyflieHeader + "\xc0\xaf"),  // overlong '/'
             "cf.csv:2: file: not UTF-8 text (byte 0xC0)");
   // UTF-16 with a byte order mark, as some editors save "Unicode" text.
-  EXPECT_EQ(csv(std::string("\xff\xfex\0,\0y\0", 10)), "w.csv:1: file: not UTF-8 text (byte 0xFF)");
+  EXPECT_EQ(csv(std::string("\xff\xfex\0,\0y\0", 8)), "w.csv:1: file: not UTF-8 text (byte 0xFF)");
 }
 
 // --- huge numbers of pieces ----------------------------------------------------------------
