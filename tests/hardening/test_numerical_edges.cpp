@@ -189,9 +189,8 @@ TEST(Durations, TimeScalingLawFrom1e3To1e3Seconds) {
   }
 }
 
-// Durations spanning six decades in one problem: waypoints met, and derivatives 1..6 of the
-// minimum-snap optimum continuous at every interior waypoint (its optimality conditions).
-// Every scale from 1e-3 to 1e3 s, two decades within one problem. Six decades side by side
+// Waypoints met, and derivatives 1..6 of the minimum-snap optimum continuous at every
+// interior waypoint (its optimality conditions). Every scale from 1e-3 to 1e3 s, two decades within one problem. Six decades side by side
 // are beyond what ascending-power coefficients hold (docs/trajectory.md, known limits): the
 // continuity of derivatives 4..6 there is off by 1e-2 relative.
 TEST(Durations, TwoDecadesInOneProblemAtEveryScale) {
