@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <random>
 
+#include "flatflight/control/flat_reference.hpp"
 #include "flatflight/control/geometric.hpp"
 #include "flatflight/flatness/flatness_map.hpp"
 #include "flatflight/flatness/references.hpp"
@@ -77,15 +78,8 @@ TEST(FlatnessDynamics, AgreesWithTheControllersOwnReferenceRates) {
     const testing::SinusoidTrajectory traj = testing::SinusoidTrajectory::random(gen, 1.0, 4.0);
     const FlatOutput f = traj.at(2.0);
     const FlatState s = flat_state(f, vehicle);
-    control::Reference r;
-    r.position = f.position;
-    r.velocity = f.velocity;
-    r.acceleration = f.acceleration;
-    r.jerk = f.jerk;
-    r.snap = f.snap;
-    r.yaw = f.yaw;
-    r.yaw_rate = f.yaw_rate;
-    r.yaw_acceleration = f.yaw_acceleration;
+    control::Reference r = control::reference_from_flat_state(s);
+    r.has_body_rates = false;  // the controller's own derivation from the flat outputs
     const control::ReferenceAttitude a = control::reference_attitude(r, vehicle.gravity());
     worst = std::max({worst, (a.attitude.R_des - s.R_WB).norm(),
                       (a.omega - s.omega_B).norm() / std::max(1.0, s.omega_B.norm()),
@@ -110,18 +104,7 @@ TEST(FlatnessDynamics, ClosedLoopFeedForwardCutsTheTrackingError) {
     const int substeps = static_cast<int>(std::lround(control_dt / physics_dt));
     for (int k = 0; k < control_steps; ++k) {
       const FlatState s = flat_state(ref.at(k * control_dt), vehicle);
-      control::Reference r;
-      r.position = s.flat.position;
-      r.velocity = s.flat.velocity;
-      r.acceleration = s.flat.acceleration;
-      r.jerk = s.flat.jerk;
-      r.snap = s.flat.snap;
-      r.yaw = s.flat.yaw;
-      r.yaw_rate = s.flat.yaw_rate;
-      r.yaw_acceleration = s.flat.yaw_acceleration;
-      r.has_body_rates = true;
-      r.omega_des = s.omega_B;
-      r.omega_dot_des = s.omega_dot_B;
+      const control::Reference r = control::reference_from_flat_state(s);
       worst = std::max(worst, (x.position - s.flat.position).norm());
       const model::RotorSpeedCommand w{
           model::rotor_speed_setpoints(vehicle, controller.compute(x, r))};
