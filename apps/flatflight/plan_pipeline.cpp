@@ -10,13 +10,22 @@ const char* order_words(int order) {
 }
 
 PlannedTrajectory plan_waypoints(const io::WaypointFile& file, int order) {
-  io::WaypointProblem problem = io::make_waypoint_problem(file, order);
+  // The solver does not know the file; what it refuses came from it.
+  const auto from_file = [&](const InputError& e) {
+    return e.file().empty() ? InputError(e.field(), e.message(), file.source) : e;
+  };
   trajectory::MinimumDerivativeSolution solution;
+  io::WaypointProblem problem = [&] {
+    try {
+      return io::make_waypoint_problem(file, order);
+    } catch (const InputError& e) {
+      throw from_file(e);
+    }
+  }();
   try {
     solution = trajectory::solve_minimum_derivative(problem.position);
   } catch (const InputError& e) {
-    // The solver does not know the file; the constraints it refuses came from it.
-    throw InputError(e.field(), e.message(), file.source);
+    throw from_file(e);
   }
   PlannedTrajectory out{solution.trajectory, solution.cost, order, problem.durations_allocated};
   if (problem.yaw_mode == io::YawMode::waypoints) {

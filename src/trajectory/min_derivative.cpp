@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 
@@ -17,11 +18,22 @@ std::string waypoint_field(int waypoint) {
   return "waypoint " + std::to_string(waypoint);
 }
 
+// Pieces of degree 2k-1 in ascending powers hold T^(2k-1) ~ T^7 terms: beyond 1e-6 .. 1e6 s
+// the coefficients lose the waypoints to round-off (found by fuzzing at T ~ 1e19 s).
+constexpr double kMinDuration = 1e-6, kMaxDuration = 1e6;
+
 void check_durations(const std::vector<double>& durations) {
-  for (std::size_t i = 0; i < durations.size(); ++i)
+  for (std::size_t i = 0; i < durations.size(); ++i) {
     if (!std::isfinite(durations[i]) || durations[i] <= 0.0)
       throw InputError("durations",
                        "piece " + std::to_string(i) + ": duration must be positive and finite");
+    if (durations[i] < kMinDuration || durations[i] > kMaxDuration) {
+      char text[32];
+      std::snprintf(text, sizeof(text), "%.3g", durations[i]);
+      throw InputError("durations", "piece " + std::to_string(i) + ": duration " + text +
+                                        " s is outside the supported 1e-06 .. 1e+06 s");
+    }
+  }
 }
 
 // Cholesky factor of a K x K symmetric positive definite matrix, in place (lower triangle).

@@ -190,7 +190,10 @@ struct alignas(32) SnapRecord {
   using Tab = Tables<4>;
   constexpr auto& H = Tab::H;
   // values: (j * 4 + r) * 3 + d.
-  const auto x = [&](int j, int r) {
+  // Always inlined too: a lambda is a function of its own, compiled for the default target,
+  // and returning a 32-byte vector from it into the AVX2 instantiation mixes two ABIs (clang
+  // then loses lane 2, the z axis, when it does not inline the lambda, e.g. at -O1).
+  const auto x = [&](int j, int r) __attribute__((always_inline)) {
     const double* v = values + (j * 4 + r) * 3;
     return v4{v[0], v[1], v[2], 0.0};
   };

@@ -167,7 +167,7 @@ TEST(CliPlan, BadWaypointFilesFailWithFileLineAndFieldAndWriteNothing) {
        ":5: waypoints[1].velocity: is 1 on axis x but the boundary is written as rest"},
       {"free.yaml", "boundary: free\nwaypoints:\n  - [0, 0, 1]\n  - [1, 0, 1]\n", "constraints"},
       {"overflow.csv", "t,x,y,z\n0,0,0,0\n1e-300,1,0,0\n",
-       ": waypoints: the minimum-derivative solution overflows double precision"},
+       ": durations: piece 0: duration 1e-300 s is outside the supported 1e-06 .. 1e+06 s"},
       {"far.yaml", "waypoints:\n  - [0, 0, 1e300]\n  - [1e300, 0, -1e300]\n",
        ":3: waypoints[1]: time allocation gives this piece a duration that is not positive"},
   };
