@@ -34,13 +34,6 @@ inline void require(bool ok, const std::string& what) {
   if (!ok) finding(what);
 }
 
-// Known issues (tests/hardening/test_known_issues.cpp, docs/errors.md) that would otherwise
-// stop every smoke run until their owners fix them: matched on the start of what().
-inline bool known_issue(const std::string& what) {
-  // src/io/trajectory_json.cpp lets nlohmann's number overflow (1e999) escape.
-  return what.rfind("[json.exception.out_of_range.406]", 0) == 0;
-}
-
 // Runs f; InputError is the expected answer to bad input, anything else is a finding.
 template <class F>
 void expect_input_error_only(F&& f) {
@@ -48,7 +41,6 @@ void expect_input_error_only(F&& f) {
     f();
   } catch (const InputError&) {
   } catch (const std::exception& e) {
-    if (known_issue(e.what())) return;
     finding(std::string("unexpected exception (not InputError): ") + e.what());
   }
 }
