@@ -29,12 +29,18 @@ inline void check_waypoint_file(const io::WaypointFile& file) {
       const auto& traj = solution.trajectory;
       require(std::isfinite(solution.cost), "non-finite cost");
       for (double c : traj.coefficients()) require(std::isfinite(c), "non-finite coefficient");
+      // Round-off is relative to the problem's scale (the largest waypoint coordinate): a
+      // waypoint at 0 next to one at 1e143 is met to 1e104, which is exact to 40 digits.
+      double problem_scale = 0.0;
+      for (int j = 0; j < problem.position.waypoint_count(); ++j)
+        for (int d = 0; d < 3; ++d)
+          problem_scale = std::max(problem_scale, std::abs(problem.position.value(j, 0, d)));
       for (int j = 0; j < problem.position.waypoint_count(); ++j) {
         const double t = traj.breakpoints()[static_cast<std::size_t>(j)];
         const Eigen::VectorXd p = traj.evaluate(t);
         for (int d = 0; d < 3; ++d) {
           const double want = problem.position.value(j, 0, d);
-          const double scale = 1.0 + std::abs(want) + p.cwiseAbs().maxCoeff();
+          const double scale = 1.0 + problem_scale;
           if (!(std::abs(p[d] - want) <= 1e-6 * scale)) {
             finding("order " + std::to_string(order) + ": trajectory misses waypoint " +
                     std::to_string(j) + " axis " + std::to_string(d) + ": " + std::to_string(p[d]) +

@@ -67,6 +67,9 @@ void validate(const VehicleParams& p) {
     throw InputError("inertia", "must be positive definite (smallest principal moment " +
                                     std::to_string(principal.minCoeff()) + ")");
   }
+  if (!p.inertia.inverse().allFinite()) {
+    throw InputError("inertia", "is too close to singular: its inverse is not finite");
+  }
   for (int i = 0; i < 3; ++i) {
     const double others = principal.sum() - principal[i];
     if (principal[i] > others * (1.0 + 1e-12)) {

@@ -20,7 +20,7 @@ std::string waypoint_field(int waypoint) {
 
 // Pieces of degree 2k-1 in ascending powers hold T^(2k-1) ~ T^7 terms: beyond 1e-6 .. 1e6 s
 // the coefficients lose the waypoints to round-off (found by fuzzing at T ~ 1e19 s).
-constexpr double kMinDuration = 1e-6, kMaxDuration = 1e6;
+constexpr double kMinDuration = 1e-6, kMaxDuration = 1e6, kMaxAdjacentRatio = 1e4;
 
 void check_durations(const std::vector<double>& durations) {
   for (std::size_t i = 0; i < durations.size(); ++i) {
@@ -32,6 +32,18 @@ void check_durations(const std::vector<double>& durations) {
       std::snprintf(text, sizeof(text), "%.3g", durations[i]);
       throw InputError("durations", "piece " + std::to_string(i) + ": duration " + text +
                                         " s is outside the supported 1e-06 .. 1e+06 s");
+    }
+    // Eliminating across a very short piece into a very long one loses the long piece's
+    // information to round-off (docs/trajectory.md): refuse rather than answer inexactly.
+    if (i > 0) {
+      const double ratio = std::max(durations[i] / durations[i - 1], durations[i - 1] / durations[i]);
+      if (ratio > kMaxAdjacentRatio) {
+        char text[32];
+        std::snprintf(text, sizeof(text), "%.3g", ratio);
+        throw InputError("durations", "pieces " + std::to_string(i - 1) + " and " +
+                                          std::to_string(i) + " differ in duration by a factor " +
+                                          text + ", more than the supported 1e4");
+      }
     }
   }
 }
