@@ -121,6 +121,27 @@ std::vector<double> trapezoidal_durations(const Eigen::MatrixXd& waypoints, doub
   return durations;
 }
 
+// Both optimisers: minimise over s = log T from the problem's durations, then leave the
+// optimum's durations, solution, objective and wall time in `result`.
+template <class Evaluate>
+TimeAllocationResult finish_minimisation(const MinimumDerivativeProblem& problem,
+                                         Evaluate& evaluate, const TimeAllocationOptions& options,
+                                         TimeAllocationResult& result, const std::vector<double>& T,
+                                         const MinimumDerivativeSolution& solution,
+                                         std::chrono::steady_clock::time_point start) {
+  const int N = problem.piece_count();
+  Vec s(N);
+  for (int i = 0; i < N; ++i) s[i] = std::log(problem.durations()[i]);
+  Evaluation final_eval;
+  result.iterations = minimise(s, evaluate, options, result.converged, final_eval);
+  evaluate(s);
+  result.durations = T;
+  result.solution = solution;
+  result.objective = final_eval.f;
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
 TimeAllocationResult optimize_durations(const MinimumDerivativeProblem& problem, double time_weight,
                                         const TimeAllocationOptions& options) {
   if (!std::isfinite(time_weight) || time_weight <= 0.0)
@@ -148,16 +169,7 @@ TimeAllocationResult optimize_durations(const MinimumDerivativeProblem& problem,
     }
     return e;
   };
-  Vec s(N);
-  for (int i = 0; i < N; ++i) s[i] = std::log(problem.durations()[i]);
-  Evaluation final_eval;
-  result.iterations = minimise(s, evaluate, options, result.converged, final_eval);
-  evaluate(s);
-  result.durations = T;
-  result.solution = solution;
-  result.objective = final_eval.f;
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
+  return finish_minimisation(problem, evaluate, options, result, T, solution, start);
 }
 
 TimeAllocationResult optimize_durations_fixed_total(const MinimumDerivativeProblem& problem,
@@ -193,16 +205,7 @@ TimeAllocationResult optimize_durations_fixed_total(const MinimumDerivativeProbl
       e.gradient[i] = T[i] * (solution.duration_gradient[i] - weighted / total_time);
     return e;
   };
-  Vec s(N);
-  for (int i = 0; i < N; ++i) s[i] = std::log(problem.durations()[i]);
-  Evaluation final_eval;
-  result.iterations = minimise(s, evaluate, options, result.converged, final_eval);
-  evaluate(s);
-  result.durations = T;
-  result.solution = solution;
-  result.objective = final_eval.f;
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
+  return finish_minimisation(problem, evaluate, options, result, T, solution, start);
 }
 
 }  // namespace flatflight::trajectory
