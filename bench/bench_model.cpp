@@ -7,13 +7,10 @@
 
 using namespace flatflight;
 
-static void BM_PhysicsStepRk4(benchmark::State& st) {
-  const model::Vehicle v = model::preset("crazyflie");
-  model::State s = model::hover_state(v);
-  s.omega_B = Eigen::Vector3d(1.0, -2.0, 0.5);
-  // Balanced rotors: the body tumbles at a bounded rate for ever (an unbalanced command
-  // would spin it up without bound over millions of iterations).
-  const model::RotorSpeedCommand cmd{v.hover_rotor_speeds()};
+namespace {
+// Steps `s` under `cmd` for as long as the benchmark runs; reports steps per second.
+void step_forever(benchmark::State& st, const model::Vehicle& v, model::State s,
+                  const model::RotorSpeedCommand& cmd) {
   const model::Integrator integrator(v, 5e-4);
   for (auto _ : st) {
     s = integrator.step(s, cmd);
@@ -21,6 +18,16 @@ static void BM_PhysicsStepRk4(benchmark::State& st) {
   }
   st.counters["steps_per_second"] =
       benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+}  // namespace
+
+static void BM_PhysicsStepRk4(benchmark::State& st) {
+  const model::Vehicle v = model::preset("crazyflie");
+  model::State s = model::hover_state(v);
+  s.omega_B = Eigen::Vector3d(1.0, -2.0, 0.5);
+  // Balanced rotors: the body tumbles at a bounded rate for ever (an unbalanced command
+  // would spin it up without bound over millions of iterations).
+  step_forever(st, v, s, {v.hover_rotor_speeds()});
 }
 BENCHMARK(BM_PhysicsStepRk4);
 
@@ -30,14 +37,7 @@ static void BM_PhysicsStepRk4WithDrag(benchmark::State& st) {
   const model::Vehicle v(p);
   model::State s = model::hover_state(v);
   s.velocity = Eigen::Vector3d(1.0, 0.5, 0.0);
-  const model::RotorSpeedCommand cmd{v.hover_rotor_speeds()};
-  const model::Integrator integrator(v, 5e-4);
-  for (auto _ : st) {
-    s = integrator.step(s, cmd);
-    benchmark::DoNotOptimize(s);
-  }
-  st.counters["steps_per_second"] =
-      benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+  step_forever(st, v, s, {v.hover_rotor_speeds()});
 }
 BENCHMARK(BM_PhysicsStepRk4WithDrag);
 
