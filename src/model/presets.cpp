@@ -61,6 +61,8 @@ VehicleParams scale_geometrically(const VehicleParams& p, double s) {
   q.quadratic_drag *= s * s;
   q.radius *= s;
   q.tip_to_tip *= s;
+  q.body_height *= s;
+  q.rotor_radius *= s;
   if (q.limits.max_speed < 1e299) q.limits.max_speed *= std::sqrt(s);
   return q;
 }
@@ -80,6 +82,8 @@ VehicleParams crazyflie() {
   p.rotors = x_rotors(0.043, 2.3e-8, 7.8e-10, 0.0, 2500.0, 0.072);
   p.tip_to_tip = 2.0 * 0.043 + 0.046;  // arm span plus one 46 mm propeller
   p.radius = 0.5 * p.tip_to_tip;
+  p.rotor_radius = 0.023;
+  p.body_height = 0.029;  // Bitcraze's Crazyflie 2.1 datasheet: 92 x 92 x 29 mm
   return p;
 }
 
@@ -103,6 +107,8 @@ VehicleParams hummingbird() {
   p.rotors = plus_rotors(l);
   p.tip_to_tip = 2.0 * 0.17 + 0.2032;  // arms plus one 8-inch propeller
   p.radius = 0.5 * p.tip_to_tip;
+  p.rotor_radius = 0.1016;
+  p.body_height = 0.085;  // AscTec's Hummingbird datasheet: 54 x 54 x 8.5 cm
   return p;
 }
 
@@ -139,6 +145,9 @@ VehicleParams pico() {
   p.rotors = x_rotors(0.043 * s, kF, kM, 0.0, w_max, r0.motor_time_constant * std::sqrt(s));
   p.tip_to_tip = 0.11;
   p.radius = 0.055;
+  // Not published: the Crazyflie's propeller and height scaled by the same length ratio.
+  p.rotor_radius = cf.rotor_radius * s;
+  p.body_height = cf.body_height * s;
   p.limits.max_speed = 6.0;
   return p;
 }

@@ -116,6 +116,8 @@ void validate(const VehicleParams& p) {
   if (p.quadratic_drag.minCoeff() < 0.0) throw InputError("quadratic_drag", "must not be negative");
   require_non_negative(p.radius, "radius");
   require_non_negative(p.tip_to_tip, "tip_to_tip");
+  require_non_negative(p.body_height, "body_height");
+  require_non_negative(p.rotor_radius, "rotor_radius");
   if (!(p.limits.max_speed > 0.0)) throw InputError("limits.max_speed", "must be positive");
   if (!(p.limits.max_body_rate > 0.0)) throw InputError("limits.max_body_rate", "must be positive");
   if (!(p.limits.max_tilt > 0.0)) throw InputError("limits.max_tilt", "must be positive");

@@ -171,3 +171,24 @@ TEST(Presets, GeometricScalingHasTheStatedExponents) {
   const Vehicle v(p);
   EXPECT_NEAR(q.force_max().sum() / q.mass(), v.force_max().sum() / v.mass(), 1e-9);
 }
+
+TEST(Presets, AirframeGeometryIsConsistent) {
+  for (const std::string& name : preset_names()) {
+    const VehicleParams p = preset_params(name);
+    SCOPED_TRACE(name);
+    EXPECT_GT(p.body_height, 0.0);
+    EXPECT_GT(p.rotor_radius, 0.0);
+    // Every rotor disc lies inside the enclosing sphere and the tip-to-tip span.
+    for (const Rotor& r : p.rotors) {
+      EXPECT_LE(r.position_B.norm() + p.rotor_radius, p.radius + 1e-12);
+      EXPECT_LE(2.0 * (r.position_B.norm() + p.rotor_radius), p.tip_to_tip + 1e-12);
+    }
+    EXPECT_LT(p.body_height, p.tip_to_tip);
+    const VehicleParams q = scale_geometrically(p, 0.5);
+    EXPECT_DOUBLE_EQ(q.body_height, 0.5 * p.body_height);
+    EXPECT_DOUBLE_EQ(q.rotor_radius, 0.5 * p.rotor_radius);
+  }
+  VehicleParams bad = preset_params("crazyflie");
+  bad.body_height = -0.01;
+  EXPECT_THROW(Vehicle{bad}, flatflight::InputError);
+}

@@ -45,8 +45,14 @@ struct VehicleParams {
   std::vector<Rotor> rotors;
   Vector3d linear_drag = Vector3d::Zero();     // N/(m/s), per body axis: F_B = -D v_B
   Vector3d quadratic_drag = Vector3d::Zero();  // N/(m/s)^2, per body axis: -C |v_B| v_B
-  double radius = 0.0;  // m, radius of a sphere enclosing the airframe (collisions, obstacles)
-  double tip_to_tip = 0.0;  // m, characteristic length L of the scaling laws
+  // Airframe geometry, body frame, centred on the centre of mass. Collision shapes and the
+  // planner's clearance are built from these: a sphere of `radius` (planning, broad phase),
+  // the rotor discs of `rotor_radius` about each Rotor::position_B, and the oriented box
+  // (arm span x arm span x body_height) for passing a window.
+  double radius = 0.0;        // m, radius of a sphere enclosing the airframe
+  double tip_to_tip = 0.0;    // m, characteristic length L of the scaling laws
+  double body_height = 0.0;   // m, height of the airframe with its rotors (box along b3)
+  double rotor_radius = 0.0;  // m, propeller radius
   Limits limits;
 };
 
