@@ -36,7 +36,8 @@ void check_durations(const std::vector<double>& durations) {
     // Eliminating across a very short piece into a very long one loses the long piece's
     // information to round-off (docs/trajectory.md): refuse rather than answer inexactly.
     if (i > 0) {
-      const double ratio = std::max(durations[i] / durations[i - 1], durations[i - 1] / durations[i]);
+      const double ratio =
+          std::max(durations[i] / durations[i - 1], durations[i - 1] / durations[i]);
       if (ratio > kMaxAdjacentRatio) {
         char text[32];
         std::snprintf(text, sizeof(text), "%.3g", ratio);
@@ -48,164 +49,116 @@ void check_durations(const std::vector<double>& durations) {
   }
 }
 
-// Cholesky factor of a K x K symmetric positive definite matrix, in place (lower triangle).
-// A non-positive or non-finite pivot means the fixed values leave the optimum non-unique or
-// the durations are too disparate for double precision.
-template <int K>
-void cholesky(Eigen::Matrix<double, K, K>& S) {
-  for (int c = 0; c < K; ++c) {
-    double d = S(c, c);
-    for (int p = 0; p < c; ++p) d -= S(c, p) * S(c, p);
-    if (!(d > 0.0) || !std::isfinite(d))
-      throw InputError("constraints",
-                       "the minimum-derivative system is singular: the fixed derivatives do not "
-                       "determine a unique optimum, or the durations are too disparate");
-    const double l = std::sqrt(d);
-    S(c, c) = l;
-    for (int r = c + 1; r < K; ++r) {
-      double v = S(r, c);
-      for (int p = 0; p < c; ++p) v -= S(r, p) * S(c, p);
-      S(r, c) = v / l;
-    }
-  }
-}
-
-// Solves (L L^T) x = b in place for one column of stride 1.
-template <int K>
-void cholesky_solve(const Eigen::Matrix<double, K, K>& L, double* b) {
-  for (int r = 0; r < K; ++r) {
-    double v = b[r];
-    for (int p = 0; p < r; ++p) v -= L(r, p) * b[p];
-    b[r] = v / L(r, r);
-  }
-  for (int r = K - 1; r >= 0; --r) {
-    double v = b[r];
-    for (int p = r + 1; p < K; ++p) v -= L(p, r) * b[p];
-    b[r] = v / L(r, r);
-  }
-}
-
-// Blocks of one piece's cost, x_a^T P x_a + 2 x_a^T Q x_b + x_b^T R x_b, in unscaled
-// derivatives: H_ef(T) = H_ef T^(r_e + r_f + 1 - 2K).
-template <int K>
-void piece_blocks(double T, Eigen::Matrix<double, K, K>& P, Eigen::Matrix<double, K, K>& Q,
-                  Eigen::Matrix<double, K, K>& R) {
-  using Tab = detail::Tables<K>;
-  double pw[2 * K - 1];
-  const double base = std::pow(T, 1 - 2 * K);
-  pw[0] = base;
-  for (int e = 1; e < 2 * K - 1; ++e) pw[e] = pw[e - 1] * T;
-  for (int r = 0; r < K; ++r)
-    for (int s = 0; s < K; ++s) {
-      P(r, s) = Tab::H[r][s] * pw[r + s];
-      Q(r, s) = Tab::H[r][K + s] * pw[r + s];
-      R(r, s) = Tab::H[K + r][K + s] * pw[r + s];
-    }
-}
-
-// The general kernel: any fixed/free pattern shared by the m axes listed. Block-tridiagonal
-// elimination over the waypoints' full K-vectors of derivatives, fixed entries turned into
-// identity rows whose values move to the right-hand side.
-template <int K>
-void solve_group(const MinimumDerivativeProblem& problem, const int* axes, int m,
-                 const MinimumDerivativeOptions& options, MinimumDerivativeSolution& out,
-                 std::vector<double>& g_store, std::vector<double>& z_store) {
-  using Mat = Eigen::Matrix<double, K, K>;
+// The block-tridiagonal elimination over the waypoints, shared by every pattern. Unknowns per
+// waypoint: derivatives R0..K-1 of the m axes listed, which share the fixed/free pattern and so
+// the factorisation. R0 = 1 is the standard pattern (positions fixed everywhere, the ends
+// fixed too): (K-1) x (K-1) blocks. R0 = 0 is any pattern: K x K blocks whose fixed entries
+// become identity rows, their values moved to the right-hand side. Forward: store
+// G_j = S_j^-1 Q_j and z_j = S_j^-1 y_j; backward: x_j = z_j - G_j x_{j+1}; then the pieces.
+template <int K, int R0>
+void sweep(const MinimumDerivativeProblem& problem, const int* axes, int m,
+           const MinimumDerivativeOptions& options, MinimumDerivativeSolution& out,
+           std::vector<double>& g_store, std::vector<double>& z_store) {
+  constexpr int B = K - R0;
+  using Mat = Eigen::Matrix<double, B, B>;
   const int N = problem.piece_count(), D = problem.dimension();
   const std::vector<double>& durations = problem.durations();
   const std::vector<double>& values = problem.values();
   const std::vector<std::uint8_t>& mask = problem.fixed_mask();
-  const auto fixed = [&](int j, int r) { return mask[(j * K + r) * D + axes[0]] != 0; };
+  const auto fixed = [&](int j, int r) {
+    if constexpr (R0 == 1) return r == 0 || j == 0 || j == N;
+    return mask[(j * K + r) * D + axes[0]] != 0;
+  };
   const auto value = [&](int j, int r, int a) { return values[(j * K + r) * D + axes[a]]; };
+  const auto G_at = [&](int j) { return g_store.data() + static_cast<std::size_t>(j) * B * B; };
+  const auto z_at = [&](int j) { return z_store.data() + static_cast<std::size_t>(j) * B * m; };
 
-  g_store.resize(static_cast<std::size_t>(N + 1) * K * K);
-  z_store.resize(static_cast<std::size_t>(N + 1) * K * m);
-
-  Mat P_next, Q_next, R_next, P_prev, Q_prev, R_prev;
+  g_store.resize(static_cast<std::size_t>(N + 1) * B * B);
+  z_store.resize(static_cast<std::size_t>(N + 1) * B * m);
   for (int j = 0; j <= N; ++j) {
     // Unmasked blocks of the pieces either side (the right-hand side needs them whole).
-    if (j > 0) piece_blocks<K>(durations[j - 1], P_prev, Q_prev, R_prev);
-    if (j < N) piece_blocks<K>(durations[j], P_next, Q_next, R_next);
-    Mat S = Mat::Zero();
-    if (j > 0) S += R_prev;
-    if (j < N) S += P_next;
-    double* y = z_store.data() + static_cast<std::size_t>(j) * K * m;
-    for (int a = 0; a < m; ++a) {
-      for (int r = 0; r < K; ++r) {
-        double v;
+    const detail::PieceBlocks<K> prev(durations[std::max(j - 1, 0)]),
+        next(durations[std::min(j, N - 1)]);
+    Eigen::Matrix<double, K, K> S_full = Eigen::Matrix<double, K, K>::Zero();
+    if (j > 0) S_full += prev.R;
+    if (j < N) S_full += next.P;
+    Mat S = S_full.template bottomRightCorner<B, B>();
+    double* y = z_at(j);
+    for (int a = 0; a < m; ++a)
+      for (int r = R0; r < K; ++r) {
+        double v = 0.0;
         if (fixed(j, r)) {
           v = value(j, r, a);
         } else {
-          v = 0.0;
           for (int s = 0; s < K; ++s) {
-            if (fixed(j, s)) v -= S(r, s) * value(j, s, a);
-            if (j > 0 && fixed(j - 1, s)) v -= Q_prev(s, r) * value(j - 1, s, a);
-            if (j < N && fixed(j + 1, s)) v -= Q_next(r, s) * value(j + 1, s, a);
+            if (fixed(j, s)) v -= S_full(r, s) * value(j, s, a);
+            if (j > 0 && fixed(j - 1, s)) v -= prev.Q(s, r) * value(j - 1, s, a);
+            if (j < N && fixed(j + 1, s)) v -= next.Q(r, s) * value(j + 1, s, a);
           }
         }
-        y[a * K + r] = v;
+        y[a * B + r - R0] = v;
       }
-    }
-    for (int r = 0; r < K; ++r) {
+    Mat Q_next = next.Q.template bottomRightCorner<B, B>();
+    for (int r = R0; r < K; ++r) {
       if (!fixed(j, r)) continue;
-      S.row(r).setZero();
-      S.col(r).setZero();
-      S(r, r) = 1.0;
-      if (j < N) Q_next.row(r).setZero();
+      S.row(r - R0).setZero();
+      S.col(r - R0).setZero();
+      S(r - R0, r - R0) = 1.0;
+      Q_next.row(r - R0).setZero();
     }
     if (j < N)
-      for (int s = 0; s < K; ++s)
-        if (fixed(j + 1, s)) Q_next.col(s).setZero();
+      for (int s = R0; s < K; ++s)
+        if (fixed(j + 1, s)) Q_next.col(s - R0).setZero();
     if (j > 0) {
       // Coupling to waypoint j-1 between free entries only; G_{j-1} = S_{j-1}^-1 Q_prev.
-      for (int r = 0; r < K; ++r) {
-        if (fixed(j - 1, r)) Q_prev.row(r).setZero();
-        if (fixed(j, r)) Q_prev.col(r).setZero();
+      Mat Q_prev = prev.Q.template bottomRightCorner<B, B>();
+      for (int r = R0; r < K; ++r) {
+        if (fixed(j - 1, r)) Q_prev.row(r - R0).setZero();
+        if (fixed(j, r)) Q_prev.col(r - R0).setZero();
       }
-      const Eigen::Map<const Mat> G(g_store.data() + static_cast<std::size_t>(j - 1) * K * K);
-      S.noalias() -= Q_prev.transpose() * G;
-      const double* z_prev = z_store.data() + static_cast<std::size_t>(j - 1) * K * m;
-      for (int a = 0; a < m; ++a)
-        for (int r = 0; r < K; ++r) {
-          double v = 0.0;
-          for (int s = 0; s < K; ++s) v += Q_prev(s, r) * z_prev[a * K + s];
-          y[a * K + r] -= v;
-        }
+      S.noalias() -= Q_prev.transpose() * Eigen::Map<const Mat>(G_at(j - 1));
+      const Eigen::Map<const Eigen::Matrix<double, B, Eigen::Dynamic>> z_prev(z_at(j - 1), B, m);
+      Eigen::Map<Eigen::Matrix<double, B, Eigen::Dynamic>>(y, B, m).noalias() -=
+          Q_prev.transpose() * z_prev;
     }
-    cholesky<K>(S);
-    for (int a = 0; a < m; ++a) cholesky_solve<K>(S, y + a * K);
+    if (!detail::cholesky<B>(S)) {
+      if constexpr (R0 == 1)
+        throw InputError("durations",
+                         "the minimum-derivative system is numerically singular (durations too "
+                         "disparate for double precision)");
+      throw InputError("constraints",
+                       "the minimum-derivative system is singular: the fixed derivatives do not "
+                       "determine a unique optimum, or the durations are too disparate");
+    }
+    for (int a = 0; a < m; ++a) detail::cholesky_solve<B>(S, y + a * B);
     if (j < N) {
-      Eigen::Map<Mat> G(g_store.data() + static_cast<std::size_t>(j) * K * K);
+      Eigen::Map<Mat> G(G_at(j));
       G = Q_next;
-      for (int c = 0; c < K; ++c) cholesky_solve<K>(S, G.data() + c * K);
+      for (int c = 0; c < B; ++c) detail::cholesky_solve<B>(S, G.data() + c * B);
     }
   }
 
   // Backward: x_j = z_j - G_j x_{j+1}, in place in z_store, then the pieces.
   for (int j = N - 1; j >= 0; --j) {
-    const Eigen::Map<const Mat> G(g_store.data() + static_cast<std::size_t>(j) * K * K);
-    double* x = z_store.data() + static_cast<std::size_t>(j) * K * m;
-    const double* x_next = x + K * m;
-    for (int a = 0; a < m; ++a)
-      for (int r = 0; r < K; ++r) {
-        double v = 0.0;
-        for (int s = 0; s < K; ++s) v += G(r, s) * x_next[a * K + s];
-        x[a * K + r] -= v;
-      }
+    Eigen::Map<Eigen::Matrix<double, B, Eigen::Dynamic>>(z_at(j), B, m).noalias() -=
+        Eigen::Map<const Mat>(G_at(j)) *
+        Eigen::Map<const Eigen::Matrix<double, B, Eigen::Dynamic>>(z_at(j + 1), B, m);
   }
   double* coefficients = PiecewisePolynomialAccess::coefficients(out.trajectory);
-  for (int i = 0; i < N; ++i) {
-    const double* xa = z_store.data() + static_cast<std::size_t>(i) * K * m;
-    const double* xb = xa + K * m;
+  double xa[K], xb[K];
+  for (int i = 0; i < N; ++i)
     for (int a = 0; a < m; ++a) {
+      for (int r = 0; r < K; ++r) {
+        xa[r] = r < R0 ? value(i, r, a) : z_at(i)[a * B + r - R0];
+        xb[r] = r < R0 ? value(i + 1, r, a) : z_at(i + 1)[a * B + r - R0];
+      }
       double cost = 0.0, gradient = 0.0;
-      detail::emit_piece<K>(durations[i], xa + a * K, xb + a * K,
+      detail::emit_piece<K>(durations[i], xa, xb,
                             coefficients + (static_cast<std::size_t>(i) * D + axes[a]) * 2 * K,
                             &cost, options.duration_gradient ? &gradient : nullptr);
       out.cost_per_axis[axes[a]] += cost;
       if (options.duration_gradient) out.duration_gradient[i] += gradient;
     }
-  }
 }
 
 // True when some polynomial of degree < K that is not zero satisfies every fixed
@@ -251,9 +204,13 @@ template <int K>
 void solve_order(const MinimumDerivativeProblem& problem, const MinimumDerivativeOptions& options,
                  MinimumDerivativeSolution& out) {
   const int D = problem.dimension();
-  std::vector<double> g_store, z_store;
+  std::vector<int> axes(D);
+  for (int d = 0; d < D; ++d) axes[d] = d;
+  thread_local std::vector<double> g_store, z_store;  // reused: no allocation on repeated solves
   if (problem.standard_pattern()) {
-    detail::solve_standard<K>(problem, options, out);
+    if (K == 4 && !options.duration_gradient && detail::solve_min_snap(problem, out)) return;
+    std::fill(out.cost_per_axis.begin(), out.cost_per_axis.end(), 0.0);
+    sweep<K, 1>(problem, axes.data(), D, options, out, g_store, z_store);
     return;
   }
   for (int d = 0; d < D; ++d)
@@ -262,11 +219,9 @@ void solve_order(const MinimumDerivativeProblem& problem, const MinimumDerivativ
                                           ": the fixed derivatives leave the optimum non-unique "
                                           "(a low-degree polynomial fits them at no cost)");
   if (problem.axes_share_pattern()) {
-    std::vector<int> axes(D);
-    for (int d = 0; d < D; ++d) axes[d] = d;
-    solve_group<K>(problem, axes.data(), D, options, out, g_store, z_store);
+    sweep<K, 0>(problem, axes.data(), D, options, out, g_store, z_store);
   } else {
-    for (int d = 0; d < D; ++d) solve_group<K>(problem, &d, 1, options, out, g_store, z_store);
+    for (int d = 0; d < D; ++d) sweep<K, 0>(problem, &d, 1, options, out, g_store, z_store);
   }
 }
 
