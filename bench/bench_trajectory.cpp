@@ -1,15 +1,19 @@
-// Benchmarks of the trajectory module. Headline: BM_MinSnapReference/N, the issue-5
-// reference problem (N pieces of 1 s, rest to rest, minimum snap), solve time per piece
-// including the allocation of the result and the extraction of every coefficient.
+// Benchmarks of the trajectory module. Headline: BM_MinSnapReference/N, the reference problem
+// of trajectory::reference_problem (N pieces of 1 s, rest to rest, minimum snap), solve time
+// per piece including the allocation of the result and the extraction of every coefficient;
+// BM_MinSnapReferenceBaseline/N runs the previous kernel on the same problems (the ratio of
+// the two, same run, is the speed-up).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <random>
 #include <vector>
 
+#include "../src/trajectory/min_derivative_kernels.hpp"
 #include "flatflight/trajectory/min_derivative.hpp"
 #include "flatflight/trajectory/piecewise_polynomial.hpp"
 #include "flatflight/trajectory/time_allocation.hpp"
+#include "min_snap_baseline.hpp"
 
 namespace ft = flatflight::trajectory;
 
@@ -36,6 +40,66 @@ BENCHMARK(BM_MinSnapReference)
     ->RangeMultiplier(10)
     ->Range(10, 1000000)
     ->Unit(benchmark::kMicrosecond);
+
+// The previous kernel (bench/min_snap_baseline.cpp: one elimination chain), same problems,
+// same allocation; it must give the same cost.
+void BM_MinSnapReferenceBaseline(benchmark::State& state) {
+  const int N = static_cast<int>(state.range(0));
+  const ft::MinimumDerivativeProblem problem = ft::reference_problem(N);
+  const double J = ft::solve_minimum_derivative(problem).cost;
+  if (std::abs(flatflight::bench::solve_min_snap_baseline(problem).cost - J) > 1e-12 * J) {
+    state.SkipWithError("the baseline disagrees with the solver");
+    return;
+  }
+  for (auto _ : state) {
+    ft::MinimumDerivativeSolution s = flatflight::bench::solve_min_snap_baseline(problem);
+    benchmark::DoNotOptimize(s.cost);
+    benchmark::DoNotOptimize(s.trajectory.coefficients().data());
+  }
+  set_per_piece(state, N);
+}
+BENCHMARK(BM_MinSnapReferenceBaseline)
+    ->RangeMultiplier(10)
+    ->Range(10, 1000000)
+    ->Unit(benchmark::kMicrosecond);
+
+// Where the time goes: the fast path into reused storage (no allocation), stopped after the
+// elimination (stage 0), after the back substitution without output (1), or complete (2).
+void BM_MinSnapStages(benchmark::State& state) {
+  const int N = static_cast<int>(state.range(0));
+  const auto stages = static_cast<ft::detail::SnapStages>(state.range(1));
+  const ft::MinimumDerivativeProblem problem = ft::reference_problem(N);
+  ft::MinimumDerivativeSolution s;
+  ft::detail::profile_min_snap(problem, s, stages);
+  for (auto _ : state) {
+    ft::detail::profile_min_snap(problem, s, stages);
+    benchmark::DoNotOptimize(s.cost);
+  }
+  set_per_piece(state, N);
+}
+BENCHMARK(BM_MinSnapStages)
+    ->ArgsProduct({{1000, 1000000}, {0, 1, 2}})
+    ->Unit(benchmark::kMicrosecond);
+
+// The fast path compiled for each instruction set the processor has (0 portable, 1 AVX2,
+// 2 AVX-512), reused storage, N = 1000.
+void BM_MinSnapIsa(benchmark::State& state) {
+  const auto isa = static_cast<ft::detail::SnapIsa>(state.range(0) + 1);
+  if (!ft::detail::snap_isa_supported(isa)) {
+    state.SkipWithError("not supported by this processor");
+    return;
+  }
+  const ft::MinimumDerivativeProblem problem = ft::reference_problem(1000);
+  ft::MinimumDerivativeSolution s;
+  ft::detail::set_snap_isa(isa);
+  for (auto _ : state) {
+    ft::solve_minimum_derivative(problem, {}, s);
+    benchmark::DoNotOptimize(s.cost);
+  }
+  ft::detail::set_snap_isa(ft::detail::SnapIsa::automatic);
+  set_per_piece(state, 1000);
+}
+BENCHMARK(BM_MinSnapIsa)->DenseRange(0, 2)->Unit(benchmark::kMicrosecond);
 
 // Same problem, durations log-uniform in [0.2, 5] s.
 void BM_MinSnapNonUniform(benchmark::State& state) {

@@ -138,7 +138,7 @@ FF_INLINE long long lane(PM8 x, int i) {
 }
 template <class M>  // a comparison's result (its element type is long with GCC, long long with
                     // clang)
-                    FF_INLINE long long lane(M x, int i) {
+FF_INLINE long long lane(M x, int i) {
   return x[i];
 }
 FF_INLINE void store_half(double* dst, const v8& x, int h) {
@@ -158,8 +158,10 @@ FF_INLINE V splat(double x) {
 
 using H4 = Tables<4>;
 
-// Per interior waypoint, both chains: z = S^-1 y and G = S^-1 Q (derivatives 1..3), G by rows
-// (lanes 0..2 of each half; lane 3 unused).
+// What the back substitution needs of an eliminated waypoint, both chains: z = S^-1 y and
+// G = S^-1 Q (derivatives 1..3), u_j = z_j - G_j u_{j+1}; G by rows (lanes 0..2 of each half).
+// (Storing y and S^-1 instead, 2 vectors fewer, loses two digits when adjacent durations
+// differ a hundredfold: S^-1 (y - Q u) cancels where z - G u does not.)
 template <class V>
 struct alignas(64) Slot {
   V z[3];
@@ -298,13 +300,26 @@ FF_INLINE auto eliminate(Chains<V>& st, V Tb, V p_next, Slot<V>& slot) {
 // One piece of each chain from its Hermite data in chain coordinates (ua at the piece's start
 // waypoint, ub at its end; lanes 4..7 are time-reversed): the coefficients of the left piece
 // to `left`, of the right one (in original time) to `right`, the cost added to `cost`.
+// Powers of a piece's duration, both chains: t[e] = T^e (e <= 3), w[e] = T^-e.
+template <class V>
+struct Powers {
+  V t[4], w[8];
+  explicit Powers(V T) {
+    t[0] = splat<V>(1.0);
+    t[1] = T;
+    t[2] = T * T;
+    t[3] = t[2] * T;
+    powers(T, w);
+  }
+};
+
 template <class V, int L, bool kLeft>
-FF_INLINE void emit(V T, V pa, V pb, const V* ua, const V* ub, double* left, double* right,
-                    V& cost) {
+FF_INLINE void emit(const Powers<V>& pw, V pa, V pb, const V* ua, const V* ub, double* left,
+                    double* right, V& cost) {
   constexpr auto& Nt = H4::N;
-  const V iT = 1.0 / T;
-  const V T2 = T * T, T3 = T2 * T;
-  const V y[8] = {pa, ua[0] * T, ua[1] * T2, ua[2] * T3, pb, ub[0] * T, ub[1] * T2, ub[2] * T3};
+  const V* const t = pw.t;
+  const V y[8] = {pa, ua[0] * t[1], ua[1] * t[2], ua[2] * t[3],
+                  pb, ub[0] * t[1], ub[1] * t[2], ub[2] * t[3]};
   const V dp = pb - pa;
   // The right lanes' original piece starts at the chain's end: its data are y[4 + r] (-1)^r
   // at the start and y[r] (-1)^r at the end, so its rows of N are mirrored.
@@ -318,16 +333,12 @@ FF_INLINE void emit(V T, V pa, V pb, const V* ua, const V* ub, double* left, dou
     }
     top[m - 4] = v;
   }
-  const V i2T = iT * iT, i4T = i2T * i2T, i7T = i4T * i2T * iT;
   V out[8];
   out[0] = halves(pa, pb);
   out[1] = halves(ua[0], ub[0]) * splat<V>(1.0, -1.0);
   out[2] = halves(ua[1], ub[1]) * 0.5;
   out[3] = halves(ua[2], ub[2]) * splat<V>(1.0 / 6.0, -1.0 / 6.0);
-  out[4] = top[0] * i4T;
-  out[5] = top[1] * (i4T * iT);
-  out[6] = top[2] * (i4T * i2T);
-  out[7] = top[3] * i7T;
+  for (int m = 4; m < 8; ++m) out[m] = top[m - 4] * pw.w[m];
   // Transpose (power x axis) into the layout (axis, power): per group of 4 powers, a 4 x 4
   // transpose in each half, then a 32-byte store per axis and chain.
   for (int h = 0; h < 2; ++h) {
@@ -351,7 +362,7 @@ FF_INLINE void emit(V T, V pa, V pb, const V* ua, const V* ub, double* left, dou
   const V l1 = d1 * H4::B[1][1] + d2 * H4::B[1][2] + d3 * H4::B[1][3];
   const V l2 = d2 * H4::B[2][2] + d3 * H4::B[2][3];
   const V l3 = d3 * H4::B[3][3];
-  const V c = (l0 * l0 + l1 * l1 * (1.0 / 3.0) + l2 * l2 * 0.2 + l3 * l3 * (1.0 / 7.0)) * i7T;
+  const V c = (l0 * l0 + l1 * l1 * (1.0 / 3.0) + l2 * l2 * 0.2 + l3 * l3 * (1.0 / 7.0)) * pw.w[7];
   if constexpr (kLeft)
     cost += c;
   else
@@ -365,8 +376,8 @@ FF_INLINE bool snap_kernel(const Args& a) {
   Slot<V>* const slots = reinterpret_cast<Slot<V>*>(a.slots);
   const int N = a.N, m = N / 2;
   // The left chain eliminates waypoints 1..m-1, the right one N-1..m+1 (chain waypoint c is
-  // original N - c); for odd N the right one takes one step more, alone. Slot s+1 holds step s
-  // of both; slot 0 the fixed derivatives at both ends with G = 0.
+  // original N - c); for odd N the right one takes one step more, alone. Slot s holds step s
+  // of both.
   const int pairs = m - 1;
   const bool solo = (N - 1 - m) > pairs;
   const V parity = splat<V>(1.0, -1.0);  // derivatives 1 and 3 change sign under reversal
@@ -378,11 +389,8 @@ FF_INLINE bool snap_kernel(const Args& a) {
   for (int k = 0; k < 3; ++k)
     for (int c = 0; c < 3; ++c) st.W[k][c] = splat<V>(0.0);
   st.id = splat<V>(0.0);
-  Slot<V>& ends = slots[0];
-  for (int r = 0; r < 3; ++r) {
-    ends.z[r] = st.z[r] = load_derivative<V, L>(a, 0, N, r + 1) * sign[r];
-    ends.G[r] = splat<V>(0.0);
-  }
+  V ends[3];  // the fixed derivatives at the chains' starts
+  for (int r = 0; r < 3; ++r) ends[r] = st.z[r] = load_derivative<V, L>(a, 0, N, r + 1) * sign[r];
   const V p0 = load_positions<V, L>(a, 0, N);
   st.p = load_positions<V, L>(a, 1, N - 1);
   st.dp = st.p - p0;
@@ -390,12 +398,12 @@ FF_INLINE bool snap_kernel(const Args& a) {
   auto ok = splat<V>(1.0) > 0.0;
   for (int s = 0; s < pairs; ++s)
     ok &= eliminate(st, durations_at<V>(a, s + 1), load_positions<V, L>(a, s + 2, N - 2 - s),
-                    slots[s + 1]);
+                    slots[s]);
   if (solo) {
     // The right chain alone: the left lanes run a step that is not needed and are restored.
     const Chains<V> left = st;
     ok &= eliminate(st, durations_at<V>(a, pairs + 1),
-                    load_positions<V, L>(a, pairs + 2, N - 2 - pairs), slots[pairs + 1]) |
+                    load_positions<V, L>(a, pairs + 2, N - 2 - pairs), slots[pairs]) |
           (splat<V>(1.0, -1.0) > 0.0);
     for (int k = 0; k < 3; ++k) {
       for (int c = 0; c < 3; ++c) st.W[k][c] = halves(left.W[k][c], st.W[k][c]);
@@ -450,43 +458,38 @@ FF_INLINE bool snap_kernel(const Args& a) {
     return true;
   }
 
-  // Back substitution outwards from m, fused with the output: u_j = z_j - G_j u_{j+1} in
-  // chain coordinates, then the piece between them.
+  // Back substitution outwards from m, fused with the output: in chain coordinates, u_j =
+  // z_j - G_j u_{j+1}, then the piece j between them. Slot s is waypoint s + 1.
   V pb = st.p;  // both halves: p_m
   V cost = splat<V>(0.0);
   const auto piece = [&](int i) {
     return a.coefficients + (static_cast<std::size_t>(i) * a.D + a.axis0) * 8;
   };
-  const auto substitute = [&](int s, V* ua) __attribute__((always_inline)) {
-    const Slot<V>& slot = slots[s + 1];
-    for (int r = 0; r < 3; ++r)
-      ua[r] = slot.z[r] - (broadcast<0>(slot.G[r]) * ub[0] + broadcast<1>(slot.G[r]) * ub[1] +
-                           broadcast<2>(slot.G[r]) * ub[2]);
+  // One piece of both chains (kLeft: the left one too), from waypoint s + 1 (s >= 0: its slot;
+  // s = -1: the chains' fixed starts) to the one in ub, pb; then ub, pb move on to s + 1.
+  const auto back = [&](int s, auto left) __attribute__((always_inline)) {
+    constexpr bool kLeft = decltype(left)::value;
+    const Powers<V> pw(durations_at<V>(a, s + 1));
+    V ua[3];
+    if (s >= 0) {
+      const Slot<V>& slot = slots[s];
+      for (int r = 0; r < 3; ++r)
+        ua[r] = slot.z[r] - (broadcast<0>(slot.G[r]) * ub[0] + broadcast<1>(slot.G[r]) * ub[1] +
+                             broadcast<2>(slot.G[r]) * ub[2]);
+    } else {
+      for (int r = 0; r < 3; ++r) ua[r] = ends[r];
+    }
+    const V pa = load_positions<V, L>(a, s + 1, N - 1 - s);
+    if constexpr (kStages == SnapStages::everything)
+      emit<V, L, kLeft>(pw, pa, pb, ua, ub, kLeft ? piece(s + 1) : nullptr, piece(N - 2 - s), cost);
+    else
+      cost += ua[0];
+    for (int r = 0; r < 3; ++r) ub[r] = kLeft ? ua[r] : halves(ub[r], ua[r]);
+    pb = kLeft ? pa : halves(pb, pa);
   };
-  if (solo) {
-    const int s = pairs;  // the right chain's last step
-    V ua[3];
-    substitute(s, ua);
-    const V pa = load_positions<V, L>(a, s + 1, N - 1 - s);
-    if constexpr (kStages == SnapStages::everything)
-      emit<V, L, false>(durations_at<V>(a, s + 1), pa, pb, ua, ub, nullptr, piece(N - 2 - s), cost);
-    else
-      cost += ua[0];
-    for (int r = 0; r < 3; ++r) ub[r] = halves(ub[r], ua[r]);
-    pb = halves(pb, pa);
-  }
-  for (int s = pairs - 1; s >= -1; --s) {
-    V ua[3];
-    substitute(s, ua);
-    const V pa = load_positions<V, L>(a, s + 1, N - 1 - s);
-    if constexpr (kStages == SnapStages::everything)
-      emit<V, L, true>(durations_at<V>(a, s + 1), pa, pb, ua, ub, piece(s + 1), piece(N - 2 - s),
-                       cost);
-    else
-      cost += ua[0];
-    for (int r = 0; r < 3; ++r) ub[r] = ua[r];
-    pb = pa;
-  }
+  if (solo) back(pairs, std::false_type());  // the right chain's last step
+  for (int s = pairs - 1; s >= 0; --s) back(s, std::true_type());
+  back(-1, std::true_type());
   for (int d = 0; d < L; ++d) a.cost[d] += lane(cost, d) + lane(cost, 4 + d);
   return true;
 }
@@ -563,7 +566,7 @@ bool run(const MinimumDerivativeProblem& problem, MinimumDerivativeSolution& out
     return true;
   }
   thread_local std::vector<SlotStorage, DefaultInitAllocator<SlotStorage>> slots;  // reused
-  const std::size_t needed = static_cast<std::size_t>(N / 2 + 1);
+  const std::size_t needed = static_cast<std::size_t>(N / 2);
   if (slots.size() < needed) slots.resize(needed);
   const SnapIsa isa = active_snap_isa();
   for (int axis0 = 0; axis0 < D; axis0 += 4) {
