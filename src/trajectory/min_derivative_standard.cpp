@@ -31,7 +31,6 @@ namespace flatflight::trajectory::detail {
 namespace {
 
 typedef double v4 __attribute__((vector_size(32)));
-typedef long long m4 __attribute__((vector_size(32)));
 typedef double v8 __attribute__((vector_size(64)));
 
 // Every helper is always inlined: a helper compiled for the default target that returned a
@@ -42,9 +41,6 @@ typedef double v8 __attribute__((vector_size(64)));
 // 64-byte vector there through the stack).
 struct P8 {
   v4 lo, hi;
-};
-struct PM8 {
-  m4 lo, hi;
 };
 FF_INLINE P8 operator+(P8 a, P8 b) {
   return {a.lo + b.lo, a.hi + b.hi};
@@ -64,29 +60,21 @@ FF_INLINE P8 operator*(P8 a, double b) {
 FF_INLINE P8 operator/(double a, P8 b) {
   return {a / b.lo, a / b.hi};
 }
-FF_INLINE P8 operator-(P8 a) {
-  return {-a.lo, -a.hi};
-}
 FF_INLINE P8& operator+=(P8& a, P8 b) {
   return a = a + b;
 }
-FF_INLINE P8& operator-=(P8& a, P8 b) {
-  return a = a - b;
+// Lane-wise minimum and maximum (one instruction; NaN in a gives b).
+FF_INLINE v8 min(v8 a, v8 b) {
+  return a < b ? a : b;
 }
-FF_INLINE PM8 operator>(P8 a, double b) {
-  return {a.lo > b, a.hi > b};
+FF_INLINE v8 max(v8 a, v8 b) {
+  return a > b ? a : b;
 }
-FF_INLINE PM8 operator<(P8 a, double b) {
-  return {a.lo < b, a.hi < b};
+FF_INLINE P8 min(P8 a, P8 b) {
+  return {a.lo < b.lo ? a.lo : b.lo, a.hi < b.hi ? a.hi : b.hi};
 }
-FF_INLINE PM8 operator&(PM8 a, PM8 b) {
-  return {a.lo & b.lo, a.hi & b.hi};
-}
-FF_INLINE PM8 operator|(PM8 a, PM8 b) {
-  return {a.lo | b.lo, a.hi | b.hi};
-}
-FF_INLINE PM8& operator&=(PM8& a, PM8 b) {
-  return a = a & b;
+FF_INLINE P8 max(P8 a, P8 b) {
+  return {a.lo > b.lo ? a.lo : b.lo, a.hi > b.hi ? a.hi : b.hi};
 }
 
 // The shuffles the kernel needs, each one instruction per 256 or 512 bits: two halves joined,
@@ -133,19 +121,51 @@ FF_INLINE double lane(v8 x, int i) {
 FF_INLINE double lane(P8 x, int i) {
   return i < 4 ? x.lo[i] : x.hi[i - 4];
 }
-FF_INLINE long long lane(PM8 x, int i) {
-  return i < 4 ? x.lo[i] : x.hi[i - 4];
+FF_INLINE v4 half(v8 x, int h) {
+  return h == 0 ? __builtin_shufflevector(x, x, 0, 1, 2, 3)
+                : __builtin_shufflevector(x, x, 4, 5, 6, 7);
 }
-template <class M>  // a comparison's result (its element type is long with GCC, long long with
-                    // clang)
-FF_INLINE long long lane(M x, int i) {
-  return x[i];
+FF_INLINE v4 half(P8 x, int h) {
+  return h == 0 ? x.lo : x.hi;
 }
-FF_INLINE void store_half(double* dst, const v8& x, int h) {
-  std::memcpy(dst, reinterpret_cast<const char*>(&x) + 32 * h, 32);
+
+// Stores. Arrays larger than the caches are written with non-temporal stores (kStream, AVX
+// targets only; dst aligned to the vector's size): they bypass the caches and skip reading the
+// lines first. Inline assembly, because the intrinsics refuse to inline into a helper that is
+// not itself compiled for AVX (clang's builtin is generic).
+template <bool kStream, class X>
+FF_INLINE void store(void* dst, X x, bool stream) {
+#if defined(__x86_64__) && defined(__clang__)
+  if constexpr (kStream) {
+    if (stream) {
+      __builtin_nontemporal_store(x, static_cast<X*>(dst));
+      return;
+    }
+  }
+#elif defined(__x86_64__) && defined(__GNUC__)
+  if constexpr (kStream) {
+    if (stream) {
+      if constexpr (sizeof(X) == 64)
+        asm("vmovntpd %1, %0" : "=m"(*static_cast<X*>(dst)) : "v"(x));
+      else
+        asm("vmovntpd %1, %0" : "=m"(*static_cast<X*>(dst)) : "x"(x));
+      return;
+    }
+  }
+#endif
+  std::memcpy(dst, &x, sizeof(x));
 }
-FF_INLINE void store_half(double* dst, const P8& x, int h) {
-  std::memcpy(dst, h == 0 ? &x.lo : &x.hi, 32);
+template <bool kStream>
+FF_INLINE void store(void* dst, P8 x, bool stream) {
+  store<kStream>(dst, x.lo, stream);
+  store<kStream>(static_cast<char*>(dst) + 32, x.hi, stream);
+}
+template <bool kStream>
+FF_INLINE void store_fence(bool stream) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  if constexpr (kStream)
+    if (stream) asm volatile("sfence" ::: "memory");
+#endif
 }
 template <class V>
 FF_INLINE V splat(double l, double r) {  // l in lanes 0..3, r in lanes 4..7
@@ -173,14 +193,19 @@ struct alignas(64) SlotStorage {  // the same bytes for either vector type
 
 // A matrix entry or scalar of both chains is held as an 8-lane vector too (the left chain's
 // value in lanes 0..3, the right one's in 4..7), so it multiplies an unknown without a shuffle.
+// What a chain carries from one waypoint to the next: the terms of the piece behind it (the
+// piece a between the previous waypoint and the current one) and what the previous waypoint
+// passes on.
 template <class V>
 struct Chains {
-  V w[8];     // w[e] = T_a^-e, T_a the duration of the piece behind (towards the chain's start)
-  V Q[3][3];  // cross block of that piece, Q[k][c] = H[k][4+c] T_a^(k+c-7) (derivatives k, c)
-  V W[3][3];  // adj(S_prev) Q: what waypoint j-1 passes on to j
+  V P[3][3];  // P[r][c] = H[r][c] T_a^(r+c-7) (derivatives r <= c, 1..3): piece a's block at
+              // its start; at its end the block is (-1)^(r+c) P (H is symmetric under reversal)
+  V Q[3][3];  // its cross block, Q[k][c] = H[k][4+c] T_a^(k+c-7)
+  V g[3];     // T_a^(r-7) times its change of positions, r = 1..3
+  V W[3];     // rows of adj(S_prev) Q (lanes 0..2 of each half)
   V id;       // 1 / det(S_prev), applied late (the division stays off the chain's path)
   V z[3];     // S_prev^-1 y_prev, or the fixed derivatives at the chain's start
-  V p, dp;    // positions at the current waypoint and their change over the piece behind
+  V p;        // positions at the current waypoint
 };
 
 struct Args {
@@ -190,6 +215,7 @@ struct Args {
   double* coefficients;  // (i * D + d) * 8 + power
   SlotStorage* slots;
   double* cost;  // per axis of the group, added to
+  bool stream;   // non-temporal stores
 };
 
 FF_INLINE const double* entry(const Args& a, int j, int r) {
@@ -251,55 +277,99 @@ FF_INLINE void adjugate(const V (*S)[3], V (*A)[3], V& det) {
   det = a * A[0][0] + b * A[0][1] + c * A[0][2];
 }
 
-// One elimination step of both chains at their current waypoints: piece a behind (in
-// st.w, st.Q), piece b ahead of duration Tb, positions p_next beyond it. Writes the slot and
-// moves the chains on by one waypoint. Returns the mask of lanes that kept positivity (the
-// round-off can lose it; the caller then falls back).
+// The extremes of the pivots seen (determinants, leading cofactors) so that positivity is
+// checked once at the end: the round-off can lose it, and the caller then falls back. (A NaN
+// pivot passes the selects but makes the cost NaN, which the caller checks too.)
 template <class V>
-FF_INLINE auto eliminate(Chains<V>& st, V Tb, V p_next, Slot<V>& slot) {
-  V wb[8];
-  powers(Tb, wb);
-  const V dpb = p_next - st.p;
-  // S = R_a + P_b - Q_a^T S_prev^-1 Q_a on derivatives 1..3, entries H T^(r + c - 7).
+struct Pivots {
+  V det_lo = splat<V>(std::numeric_limits<double>::infinity());
+  V det_hi = splat<V>(0.0), a_lo = det_lo;
+  FF_INLINE void add(V det, V a) {
+    det_lo = min(det, det_lo);
+    det_hi = max(det, det_hi);
+    a_lo = min(a, a_lo);
+  }
+  bool positive() const {
+    for (int l : {0, 4})
+      if (!(lane(det_lo, l) > 0.0) || !(lane(a_lo, l) > 0.0) || !std::isfinite(lane(det_hi, l)))
+        return false;
+    return true;
+  }
+};
+
+template <class V>
+FF_INLINE V broadcast_lane(V x, int k) {  // k a constant once the loops are unrolled
+  return k == 0 ? broadcast<0>(x) : k == 1 ? broadcast<1>(x) : broadcast<2>(x);
+}
+template <class V>  // [x[0], x[1], x[2], x[0]] per half, from three vectors constant in each half
+FF_INLINE V row(V x0, V x1, V x2) {
+  return in_halves<0, 1, 6, 3>(in_halves<0, 5, 2, 3>(x0, x1), x2);
+}
+constexpr double parity(int e) {  // (-1)^e
+  return e % 2 == 0 ? 1.0 : -1.0;
+}
+
+// The terms of one piece (duration T, change of positions dp) that its two waypoints use.
+template <class V>
+FF_INLINE void piece_terms(V T, V dp, V (*P)[3], V (*Q)[3], V* g) {
+  V w[8];
+  powers(T, w);
+  for (int r = 1; r < 4; ++r)
+    for (int c = r; c < 4; ++c) P[r - 1][c - 1] = H4::H[r][c] * w[7 - r - c];
+  cross_block(w, Q);
+  for (int r = 1; r < 4; ++r) g[r - 1] = w[7 - r] * dp;
+}
+
+// One elimination step of both chains at their current waypoints: piece a behind (in st),
+// piece b ahead of duration Tb, positions p_next beyond it. Writes the slot and moves the
+// chains on by one waypoint. The pivots go to `pivots` (kLeft: both chains' ones; else the
+// right chain's only).
+template <bool kStream, bool kLeft = true, class V>
+FF_INLINE void eliminate(Chains<V>& st, V Tb, V p_next, Slot<V>& slot, bool stream,
+                         Pivots<V>& pivots) {
+  V Pb[3][3], Qb[3][3], gb[3];
+  piece_terms(Tb, p_next - st.p, Pb, Qb, gb);
+  // S = R_a + P_b - Q_a^T S_prev^-1 Q_a on derivatives 1..3.
   V S[3][3];
-  for (int r = 1; r < 4; ++r)
-    for (int c = r; c < 4; ++c) {
-      const V X = st.Q[0][r - 1] * st.W[0][c - 1] + st.Q[1][r - 1] * st.W[1][c - 1] +
-                  st.Q[2][r - 1] * st.W[2][c - 1];
-      S[r - 1][c - 1] =
-          H4::H[4 + r][4 + c] * st.w[7 - r - c] + H4::H[r][c] * wb[7 - r - c] - st.id * X;
-    }
+  for (int r = 0; r < 3; ++r) {
+    const V X = st.Q[0][r] * st.W[0] + st.Q[1][r] * st.W[1] + st.Q[2][r] * st.W[2];
+    for (int c = r; c < 3; ++c)
+      S[r][c] = Pb[r][c] + parity(r + c) * st.P[r][c] - st.id * broadcast_lane(X, c);
+  }
   // y: the fixed positions of the three waypoints (translation-invariant: only the changes
-  // matter), less what the previous waypoint passes on.
+  // matter; H[r][4] = (-1)^r H[0][4+r]), less what the previous waypoint passes on.
   V y[3];
-  for (int r = 1; r < 4; ++r)
-    y[r - 1] = (H4::H[0][4 + r] * st.w[7 - r]) * st.dp - (H4::H[r][4] * wb[7 - r]) * dpb -
-               (st.Q[0][r - 1] * st.z[0] + st.Q[1][r - 1] * st.z[1] + st.Q[2][r - 1] * st.z[2]);
+  for (int r = 0; r < 3; ++r)
+    y[r] = H4::H[0][5 + r] * (st.g[r] - parity(r + 1) * gb[r]) -
+           (st.Q[0][r] * st.z[0] + st.Q[1][r] * st.z[1] + st.Q[2][r] * st.z[2]);
   V A[3][3], det;
   adjugate(S, A, det);
   const V id = 1.0 / det;
-  const auto ok = (det > 0.0) & (A[0][0] > 0.0) & (det < std::numeric_limits<double>::infinity());
-  for (int r = 0; r < 3; ++r)
-    slot.z[r] = st.z[r] = (A[r][0] * y[0] + A[r][1] * y[1] + A[r][2] * y[2]) * id;
-  cross_block(wb, st.Q);
+  if constexpr (kLeft)
+    pivots.add(det, A[0][0]);
+  else
+    pivots.add(halves(splat<V>(1.0), det), halves(splat<V>(1.0), A[0][0]));
   for (int r = 0; r < 3; ++r) {
-    V G[3];
-    for (int c = 0; c < 3; ++c) {
-      st.W[r][c] = A[r][0] * st.Q[0][c] + A[r][1] * st.Q[1][c] + A[r][2] * st.Q[2][c];
-      G[c] = st.W[r][c] * id;
-    }
-    slot.G[r] = in_halves<0, 1, 6, 3>(in_halves<0, 5, 2, 3>(G[0], G[1]), G[2]);
+    st.z[r] = (A[r][0] * y[0] + A[r][1] * y[1] + A[r][2] * y[2]) * id;
+    store<kStream>(&slot.z[r], st.z[r], stream);
+  }
+  V Qrow[3];
+  for (int k = 0; k < 3; ++k) Qrow[k] = row(Qb[k][0], Qb[k][1], Qb[k][2]);
+  for (int r = 0; r < 3; ++r) {
+    st.W[r] = A[r][0] * Qrow[0] + A[r][1] * Qrow[1] + A[r][2] * Qrow[2];
+    store<kStream>(&slot.G[r], st.W[r] * id, stream);
   }
   st.id = id;
-  for (int e = 0; e < 8; ++e) st.w[e] = wb[e];
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      if (c >= r) st.P[r][c] = Pb[r][c];  // the upper triangle is all there is
+      st.Q[r][c] = Qb[r][c];
+    }
+    st.g[r] = gb[r];
+  }
   st.p = p_next;
-  st.dp = dpb;
-  return ok;
 }
 
-// One piece of each chain from its Hermite data in chain coordinates (ua at the piece's start
-// waypoint, ub at its end; lanes 4..7 are time-reversed): the coefficients of the left piece
-// to `left`, of the right one (in original time) to `right`, the cost added to `cost`.
 // Powers of a piece's duration, both chains: t[e] = T^e (e <= 3), w[e] = T^-e.
 template <class V>
 struct Powers {
@@ -313,9 +383,9 @@ struct Powers {
   }
 };
 
-template <class V, int L, bool kLeft>
+template <class V, int L, bool kLeft, bool kStream>
 FF_INLINE void emit(const Powers<V>& pw, V pa, V pb, const V* ua, const V* ub, double* left,
-                    double* right, V& cost) {
+                    double* right, V& cost, bool stream) {
   constexpr auto& Nt = H4::N;
   const V* const t = pw.t;
   const V y[8] = {pa, ua[0] * t[1], ua[1] * t[2], ua[2] * t[3],
@@ -351,8 +421,8 @@ FF_INLINE void emit(const Powers<V>& pw, V pa, V pb, const V* ua, const V* ub, d
     if constexpr (L > 2) rows[2] = in_halves<2, 3, 6, 7>(t0, t2);
     if constexpr (L > 3) rows[3] = in_halves<2, 3, 6, 7>(t1, t3);
     for (int d = 0; d < L; ++d) {
-      if constexpr (kLeft) store_half(left + d * 8 + 4 * h, rows[d], 0);
-      store_half(right + d * 8 + 4 * h, rows[d], 1);
+      if constexpr (kLeft) store<kStream>(left + d * 8 + 4 * h, half(rows[d], 0), stream);
+      store<kStream>(right + d * 8 + 4 * h, half(rows[d], 1), stream);
     }
   }
   // Cost: q^(4)(s) = sum_p dd_p s^p with dd_p = top_p (p+4)!/p!, in shifted-Legendre
@@ -370,7 +440,7 @@ FF_INLINE void emit(const Powers<V>& pw, V pa, V pb, const V* ua, const V* ub, d
 }
 
 // The kernel for a group of L axes. N >= 2. False when positivity was lost.
-template <class V, int L, SnapStages kStages>
+template <class V, int L, SnapStages kStages, bool kStream>
 FF_INLINE bool snap_kernel(const Args& a) {
   static_assert(sizeof(Slot<V>) == sizeof(SlotStorage));
   Slot<V>* const slots = reinterpret_cast<Slot<V>*>(a.slots);
@@ -380,73 +450,67 @@ FF_INLINE bool snap_kernel(const Args& a) {
   // of both.
   const int pairs = m - 1;
   const bool solo = (N - 1 - m) > pairs;
-  const V parity = splat<V>(1.0, -1.0);  // derivatives 1 and 3 change sign under reversal
-  const V sign[3] = {parity, splat<V>(1.0), parity};
+  const V odd = splat<V>(1.0, -1.0);  // derivatives 1 and 3 change sign under reversal
+  const V sign[3] = {odd, splat<V>(1.0), odd};
 
   Chains<V> st;
-  powers(durations_at<V>(a, 0), st.w);
-  cross_block(st.w, st.Q);
-  for (int k = 0; k < 3; ++k)
-    for (int c = 0; c < 3; ++c) st.W[k][c] = splat<V>(0.0);
+  st.p = load_positions<V, L>(a, 1, N - 1);
+  piece_terms(durations_at<V>(a, 0), st.p - load_positions<V, L>(a, 0, N), st.P, st.Q, st.g);
+  for (int k = 0; k < 3; ++k) st.W[k] = splat<V>(0.0);
   st.id = splat<V>(0.0);
   V ends[3];  // the fixed derivatives at the chains' starts
   for (int r = 0; r < 3; ++r) ends[r] = st.z[r] = load_derivative<V, L>(a, 0, N, r + 1) * sign[r];
-  const V p0 = load_positions<V, L>(a, 0, N);
-  st.p = load_positions<V, L>(a, 1, N - 1);
-  st.dp = st.p - p0;
 
-  auto ok = splat<V>(1.0) > 0.0;
+  Pivots<V> pivots;
   for (int s = 0; s < pairs; ++s)
-    ok &= eliminate(st, durations_at<V>(a, s + 1), load_positions<V, L>(a, s + 2, N - 2 - s),
-                    slots[s]);
+    eliminate<kStream>(st, durations_at<V>(a, s + 1), load_positions<V, L>(a, s + 2, N - 2 - s),
+                       slots[s], a.stream, pivots);
   if (solo) {
     // The right chain alone: the left lanes run a step that is not needed and are restored.
     const Chains<V> left = st;
-    ok &= eliminate(st, durations_at<V>(a, pairs + 1),
-                    load_positions<V, L>(a, pairs + 2, N - 2 - pairs), slots[pairs]) |
-          (splat<V>(1.0, -1.0) > 0.0);
+    eliminate<kStream, false>(st, durations_at<V>(a, pairs + 1),
+                              load_positions<V, L>(a, pairs + 2, N - 2 - pairs), slots[pairs],
+                              a.stream, pivots);
     for (int k = 0; k < 3; ++k) {
-      for (int c = 0; c < 3; ++c) st.W[k][c] = halves(left.W[k][c], st.W[k][c]);
-      for (int c = 0; c < 3; ++c) st.Q[k][c] = halves(left.Q[k][c], st.Q[k][c]);
+      for (int c = 0; c < 3; ++c) {
+        if (c >= k) st.P[k][c] = halves(left.P[k][c], st.P[k][c]);
+        st.Q[k][c] = halves(left.Q[k][c], st.Q[k][c]);
+      }
+      st.g[k] = halves(left.g[k], st.g[k]);
+      st.W[k] = halves(left.W[k], st.W[k]);
       st.z[k] = halves(left.z[k], st.z[k]);
     }
     st.id = halves(left.id, st.id);
-    for (int e = 0; e < 8; ++e) st.w[e] = halves(left.w[e], st.w[e]);
     st.p = halves(left.p, st.p);
-    st.dp = halves(left.dp, st.dp);
   }
 
   // The meeting waypoint m, in the left chain's (original) coordinates: its own blocks from
-  // pieces m-1 (left lanes of st.w) and m (right lanes), less what both neighbours pass on;
-  // the right chain's contribution is reversed, entry (r, c) by (-1)^(r+c), y_r by (-1)^r.
+  // pieces m-1 (the left lanes of st.P) and m (the right lanes), less what both neighbours
+  // pass on; the right chain's contribution is reversed, entry (r, c) by (-1)^(r+c), y_r by
+  // (-1)^r.
   double S[3][3];
-  for (int r = 1; r < 4; ++r)
-    for (int c = r; c < 4; ++c) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = r; c < 3; ++c) {
       double X[2];
       for (int h = 0; h < 2; ++h) {
         const int l = 4 * h;
-        X[h] = lane(st.id, l) * (lane(st.Q[0][r - 1], l) * lane(st.W[0][c - 1], l) +
-                                 lane(st.Q[1][r - 1], l) * lane(st.W[1][c - 1], l) +
-                                 lane(st.Q[2][r - 1], l) * lane(st.W[2][c - 1], l));
+        X[h] = lane(st.id, l) * (lane(st.Q[0][r], l) * lane(st.W[0], l + c) +
+                                 lane(st.Q[1][r], l) * lane(st.W[1], l + c) +
+                                 lane(st.Q[2][r], l) * lane(st.W[2], l + c));
       }
-      S[r - 1][c - 1] = H4::H[4 + r][4 + c] * lane(st.w[7 - r - c], 0) +
-                        H4::H[r][c] * lane(st.w[7 - r - c], 4) - X[0] -
-                        ((r + c) % 2 ? -X[1] : X[1]);
+      const double sign_rc = parity(r + c);
+      S[r][c] = sign_rc * lane(st.P[r][c], 0) + lane(st.P[r][c], 4) - X[0] - sign_rc * X[1];
     }
   V y[3];
-  const V dp_left = st.dp, dp_right = swap_halves(st.dp);  // p_m - p_{m-1}, p_m - p_{m+1}
-  for (int r = 1; r < 4; ++r) {
-    const double left = H4::H[0][4 + r] * lane(st.w[7 - r], 0),
-                 right = H4::H[r][4] * lane(st.w[7 - r], 4);
-    const V passed = st.Q[0][r - 1] * st.z[0] + st.Q[1][r - 1] * st.z[1] + st.Q[2][r - 1] * st.z[2];
-    y[r - 1] =
-        left * dp_left + right * dp_right - passed - swap_halves(passed) * (r % 2 ? -1.0 : 1.0);
+  for (int r = 0; r < 3; ++r) {
+    const V passed = st.Q[0][r] * st.z[0] + st.Q[1][r] * st.z[1] + st.Q[2][r] * st.z[2];
+    const double sign_r = parity(r + 1);
+    y[r] = H4::H[0][5 + r] * (st.g[r] + sign_r * swap_halves(st.g[r])) - passed -
+           sign_r * swap_halves(passed);
   }
   double A[3][3], det;
   adjugate(S, A, det);
-  if (!(det > 0.0) || !(A[0][0] > 0.0) || !std::isfinite(det) || lane(ok, 0) == 0 ||
-      lane(ok, 4) == 0)
-    return false;
+  if (!(det > 0.0) || !(A[0][0] > 0.0) || !std::isfinite(det) || !pivots.positive()) return false;
   const double id = 1.0 / det;
   V ub[3];
   for (int r = 0; r < 3; ++r) {
@@ -481,7 +545,8 @@ FF_INLINE bool snap_kernel(const Args& a) {
     }
     const V pa = load_positions<V, L>(a, s + 1, N - 1 - s);
     if constexpr (kStages == SnapStages::everything)
-      emit<V, L, kLeft>(pw, pa, pb, ua, ub, kLeft ? piece(s + 1) : nullptr, piece(N - 2 - s), cost);
+      emit<V, L, kLeft, kStream>(pw, pa, pb, ua, ub, kLeft ? piece(s + 1) : nullptr,
+                                 piece(N - 2 - s), cost, a.stream);
     else
       cost += ua[0];
     for (int r = 0; r < 3; ++r) ub[r] = kLeft ? ua[r] : halves(ub[r], ua[r]);
@@ -490,6 +555,7 @@ FF_INLINE bool snap_kernel(const Args& a) {
   if (solo) back(pairs, std::false_type());  // the right chain's last step
   for (int s = pairs - 1; s >= 0; --s) back(s, std::true_type());
   back(-1, std::true_type());
+  store_fence<kStream>(a.stream);
   for (int d = 0; d < L; ++d) a.cost[d] += lane(cost, d) + lane(cost, 4 + d);
   return true;
 }
@@ -498,16 +564,16 @@ using Kernel = bool (*)(const Args&);
 
 template <int L, SnapStages kStages>
 bool snap_portable(const Args& a) {
-  return snap_kernel<P8, L, kStages>(a);
+  return snap_kernel<P8, L, kStages, false>(a);
 }
 #if defined(__x86_64__) && defined(__GNUC__)
 template <int L, SnapStages kStages>
 [[gnu::target("avx2,fma")]] bool snap_avx2(const Args& a) {
-  return snap_kernel<P8, L, kStages>(a);
+  return snap_kernel<P8, L, kStages, true>(a);
 }
 template <int L, SnapStages kStages>
 [[gnu::target("avx512f,avx512vl,avx512dq,avx2,fma")]] bool snap_avx512(const Args& a) {
-  return snap_kernel<v8, L, kStages>(a);
+  return snap_kernel<v8, L, kStages, true>(a);
 }
 #endif
 
@@ -548,6 +614,7 @@ SnapIsa best_isa() {
 }
 
 std::atomic<SnapIsa> forced_isa{SnapIsa::automatic};
+constexpr std::size_t kStreamBytes = std::size_t{16} << 20;
 
 template <SnapStages kStages>
 bool run(const MinimumDerivativeProblem& problem, MinimumDerivativeSolution& out) {
@@ -569,6 +636,8 @@ bool run(const MinimumDerivativeProblem& problem, MinimumDerivativeSolution& out
   const std::size_t needed = static_cast<std::size_t>(N / 2);
   if (slots.size() < needed) slots.resize(needed);
   const SnapIsa isa = active_snap_isa();
+  // Beyond the caches, the slots and the coefficients go straight to memory.
+  const bool stream = static_cast<std::size_t>(N) * (D + 3) * 64 > kStreamBytes;
   for (int axis0 = 0; axis0 < D; axis0 += 4) {
     const int lanes = std::min(4, D - axis0);
     const Args args{N,
@@ -578,7 +647,8 @@ bool run(const MinimumDerivativeProblem& problem, MinimumDerivativeSolution& out
                     problem.values().data(),
                     coefficients,
                     slots.data(),
-                    out.cost_per_axis.data() + axis0};
+                    out.cost_per_axis.data() + axis0,
+                    stream};
     if (!kernel_for<kStages>(isa, lanes)(args)) return false;
   }
   return true;
