@@ -651,6 +651,9 @@ bool run(const MinimumDerivativeProblem& problem, MinimumDerivativeSolution& out
                     stream};
     if (!kernel_for<kStages>(isa, lanes)(args)) return false;
   }
+  // A NaN pivot slips through the pivot extremes but not through the cost (a sum of squares).
+  for (const double c : out.cost_per_axis)
+    if (!std::isfinite(c)) return false;
   return true;
 }
 
