@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "flatflight/error.hpp"
+#include "min_derivative_kernels.hpp"
 
 namespace flatflight::trajectory {
 namespace {
@@ -86,43 +87,11 @@ void split_half(const std::vector<double>& b, std::vector<double>& left,
   }
 }
 
-struct HermiteBasis {
-  // Column k: power coefficients in s in [0, 1] of the basis function for datum k, where
-  // k = r is the r-th derivative (in s) at s = 0 and k = 4 + r at s = 1.
-  Eigen::Matrix<double, kCoeffs, kCoeffs> power;
-  HermiteBasis() {
-    Eigen::Matrix<double, kCoeffs, kCoeffs> A = Eigen::Matrix<double, kCoeffs, kCoeffs>::Zero();
-    for (int r = 0; r < 4; ++r) {
-      double fact = 1.0;
-      for (int m = 2; m <= r; ++m) fact *= m;
-      A(r, r) = fact;
-      for (int j = r; j < kCoeffs; ++j) {
-        double f = 1.0;
-        for (int m = j - r + 1; m <= j; ++m) f *= m;
-        A(4 + r, j) = f;
-      }
-    }
-    power = A.fullPivLu().inverse();
-  }
-};
-
-const HermiteBasis& hermite() {
-  static const HermiteBasis basis;
-  return basis;
-}
-
 // The degree-7 piece over duration h with derivatives x0[r], x1[r] (r = 0..3, in t) at its
-// ends, as ascending coefficients in local time.
+// ends, as ascending coefficients in local time: the solver's exact Hermite tables.
 void hermite_piece(const double* x0, const double* x1, double h, double* out) {
-  Eigen::Matrix<double, kCoeffs, 1> data;
-  double hr = 1.0;
-  for (int r = 0; r < 4; ++r, hr *= h) {
-    data[r] = x0[r] * hr;
-    data[4 + r] = x1[r] * hr;
-  }
-  const Eigen::Matrix<double, kCoeffs, 1> cs = hermite().power * data;
-  double hp = 1.0;
-  for (int j = 0; j < kCoeffs; ++j, hp *= h) out[j] = cs[j] / hp;
+  double y[kCoeffs];
+  detail::hermite_coefficients<4>(h, x0, x1, out, y);
 }
 
 int position_axes(int dim) {
@@ -195,17 +164,18 @@ PiecewisePolynomial fit(const PiecewisePolynomial& p, const std::vector<double>&
     const int rows = pieces * samples;
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(rows, unknowns);
     Eigen::MatrixXd rhs(rows, dim);
-    const auto& H = hermite().power;
+    constexpr auto& basis = detail::Tables<4>::N;  // monomial coefficients of Hermite data
     double value[16];
     for (int i = 0; i < pieces; ++i) {
       const double w = std::sqrt(h[i] / samples);
       for (int s = 0; s < samples; ++s) {
         const int row = i * samples + s;
         const double u = (s + 0.5) / samples;
-        Eigen::Matrix<double, 1, kCoeffs> powers;
+        // beta[k]: the basis function of Hermite datum k at u.
+        double beta[kCoeffs] = {};
         double up = 1.0;
-        for (int j = 0; j < kCoeffs; ++j, up *= u) powers[j] = up;
-        const Eigen::Matrix<double, 1, kCoeffs> beta = powers * H;
+        for (int j = 0; j < kCoeffs; ++j, up *= u)
+          for (int k = 0; k < kCoeffs; ++k) beta[k] += up * basis[j][k];
         p.evaluate(knots[i] + u * h[i], 0, value);
         for (int d = 0; d < dim; ++d) rhs(row, d) = w * value[d];
         for (int k = 0; k < kCoeffs; ++k) {

@@ -5,8 +5,12 @@
 // than raw powers of tau); the cost matrix is the exact monomial Gram matrix and the
 // constraints are derivative values at the piece ends and continuity of derivatives 0..k-1.
 // Time is first rescaled by the geometric mean duration tau (an exact change of variables:
-// derivative r scales by tau^r, the cost by tau^(1-2k)), so the KKT matrix stays balanced.
+// derivative r scales by tau^r, the cost by tau^(1-2k)); then each piece's unknowns are scaled
+// by T_i^((2k-1)/2), which makes its cost block the unit-piece Gram matrix, and each constraint
+// row by its largest entry. Durations two decades apart would otherwise spread the KKT matrix
+// over more orders of magnitude than long double holds.
 #include <Eigen/Dense>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -42,6 +46,8 @@ inline std::optional<AxisSolution> solve_axis(
     return static_cast<long double>(p.value(j, r, axis)) *
            std::pow(tau, static_cast<long double>(r));
   };
+  std::vector<long double> unit(N);  // piece i's unknowns are unit[i] * the normalised ones
+  for (int i = 0; i < N; ++i) unit[i] = std::pow(durations[i], (2 * K - 1) / 2.0L);
   std::vector<Eigen::Matrix<long double, 1, Eigen::Dynamic>> rows;
   std::vector<long double> rhs;
   // Row for derivative r of piece i at normalised s (0 or 1), in tau units.
@@ -51,7 +57,7 @@ inline std::optional<AxisSolution> solve_axis(
     const long double T = durations[i];
     for (int m = r; m < n; ++m)
       row(i * n + m) = (s == 0 ? (m == r ? falling(m, r) : 0.0L) : falling(m, r)) /
-                       std::pow(T, static_cast<long double>(r));
+                       std::pow(T, static_cast<long double>(r)) * unit[i];
     return row;
   };
   for (int j = 0; j <= N; ++j)
@@ -69,17 +75,16 @@ inline std::optional<AxisSolution> solve_axis(
   MatL A(c, vars);
   VecL b(c);
   for (int k = 0; k < c; ++k) {
-    A.row(k) = rows[k];
-    b(k) = rhs[k];
+    const long double size = rows[k].cwiseAbs().maxCoeff();
+    A.row(k) = rows[k] / size;
+    b(k) = rhs[k] / size;
   }
   MatL Q = MatL::Zero(vars, vars);
-  for (int i = 0; i < N; ++i) {
-    const long double scale = std::pow(durations[i], static_cast<long double>(1 - 2 * K));
+  for (int i = 0; i < N; ++i)
     for (int a = K; a < n; ++a)
       for (int bb = K; bb < n; ++bb)
         Q(i * n + a, i * n + bb) =
-            scale * falling(a, K) * falling(bb, K) / static_cast<long double>(a + bb - 2 * K + 1);
-  }
+            falling(a, K) * falling(bb, K) / static_cast<long double>(a + bb - 2 * K + 1);
   // Uniqueness: Q positive definite on the null space of A.
   Eigen::FullPivLU<MatL> lu(A);
   const MatL Z = lu.kernel();
@@ -96,7 +101,10 @@ inline std::optional<AxisSolution> solve_axis(
   KKT.bottomLeftCorner(c, vars) = A;
   VecL r = VecL::Zero(vars + c);
   r.tail(c) = b;
-  const VecL x = KKT.fullPivLu().solve(r);
+  // Rank decisions are the uniqueness test's (above); the LU must not make its own.
+  Eigen::FullPivLU<MatL> kkt(KKT);
+  kkt.setThreshold(std::numeric_limits<long double>::min());
+  const VecL x = kkt.solve(r);
   AxisSolution out;
   const VecL coef = x.head(vars);
   out.cost = coef.dot(Q * coef) * std::pow(tau, static_cast<long double>(1 - 2 * K));
@@ -104,7 +112,7 @@ inline std::optional<AxisSolution> solve_axis(
   for (int i = 0; i < N; ++i)
     for (int m = 0; m < n; ++m)
       out.coefficients[i * n + m] = static_cast<double>(
-          coef(i * n + m) / std::pow(durations[i] * tau, static_cast<long double>(m)));
+          coef(i * n + m) * unit[i] / std::pow(durations[i] * tau, static_cast<long double>(m)));
   return out;
 }
 

@@ -207,6 +207,48 @@ TEST(TrajectoryRefit, ErrorFallsWithMorePiecesAndFittingTrajectoriesAreCopied) {
   }
 }
 
+// One polynomial of degree 7 per axis, cut into 40 pieces: every merged span is again a
+// degree-7 polynomial, so the Hermite interpolants, the least-squares fit and the emitted
+// coefficients must all give it back to round-off. (A wrong entry in the Hermite tables would
+// show here as an error of the size of the trajectory.)
+TEST(TrajectoryRefit, GivesBackADegreeSevenPolynomialCutIntoPieces) {
+  std::mt19937 gen(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), length(0.5, 2.0);
+  const int pieces = 40;
+  std::vector<double> durations(pieces), global(4 * 8);
+  for (double& T : durations) T = length(gen);
+  double total = 0.0;
+  for (double T : durations) total += T;
+  // Coefficients scaled so every derivative stays of order 1 over [0, total].
+  for (int d = 0; d < 4; ++d)
+    for (int j = 0; j <= 7; ++j) global[d * 8 + j] = u(gen) / std::pow(total, j);
+  std::vector<double> coefficients;
+  double start = 0.0;
+  for (int i = 0; i < pieces; ++i) {
+    for (int d = 0; d < 4; ++d)  // Taylor shift to the piece's start: sum_j C(j, m) c_j t0^(j-m)
+      for (int m = 0; m <= 7; ++m) {
+        double c = 0.0, binomial = 1.0;
+        for (int j = m; j <= 7; ++j) {
+          c += binomial * global[d * 8 + j] * std::pow(start, j - m);
+          binomial = binomial * (j + 1) / (j + 1 - m);
+        }
+        coefficients.push_back(c);
+      }
+    start += durations[i];
+  }
+  const PiecewisePolynomial original(4, 7, durations, coefficients);
+  const auto r = tr::refit(original);
+  EXPECT_EQ(r.trajectory.piece_count(), 31);
+  EXPECT_FALSE(r.exact);
+  EXPECT_LT(r.position_error_bound, 1e-11);
+  EXPECT_LT(dense_position_error(r.trajectory, original, 20000), 1e-11);
+  for (int k = 0; k <= 200; ++k) {
+    const double t = total * k / 200;
+    for (int rr = 1; rr <= 3; ++rr)
+      EXPECT_LT((r.trajectory.evaluate(t, rr) - original.evaluate(t, rr)).norm(), 1e-9) << t;
+  }
+}
+
 TEST(TrajectoryRefit, HigherDegreeTrajectoriesAreSplitUntilTheToleranceHolds) {
   const auto high = smooth_random(9, 1, 5).time_scaled(3.0);  // one piece: no jumps to fit
   tr::RefitOptions loose;
@@ -222,7 +264,7 @@ TEST(TrajectoryRefit, HigherDegreeTrajectoriesAreSplitUntilTheToleranceHolds) {
 }
 
 TEST(TrajectoryRefit, CrazyswarmTrajectoryAndItsRefitAreWithinTheCrazyflieLimits) {
-  // Issue 5 item 6: the published file, read and evaluated, through the flatness map against
+  // The published file, read and evaluated, through the flatness map against
   // the crazyflie preset (every rotor force, body rates, tilt, speed; pieces enclosed
   // exactly), and the same for its 31-piece re-fit that the firmware can hold.
   const auto original = flatflight::io::read_crazyflie_csv(kTraj0);
