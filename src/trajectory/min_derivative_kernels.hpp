@@ -116,6 +116,9 @@ inline void cholesky_solve(const Eigen::Matrix<double, B, B>& L, double* b) {
 // overwritten, when the closed-form 3 x 3 inverses lost positivity to round-off (durations
 // spanning many decades); the caller then solves with the Cholesky kernel.
 bool solve_min_snap(const MinimumDerivativeProblem& problem, MinimumDerivativeSolution& out);
+// How many times (this process) solve_min_snap returned false: tests check that the fast path,
+// not its fallback, answered.
+long min_snap_fallbacks();
 
 // For tests and benchmarks: which instruction set the fast path uses. `automatic` (the default)
 // picks the best the processor supports; the others force one (InputError if unsupported).

@@ -614,6 +614,7 @@ SnapIsa best_isa() {
 }
 
 std::atomic<SnapIsa> forced_isa{SnapIsa::automatic};
+std::atomic<long> fallbacks{0};
 constexpr std::size_t kStreamBytes = std::size_t{16} << 20;
 
 template <SnapStages kStages>
@@ -660,7 +661,13 @@ bool run(const MinimumDerivativeProblem& problem, MinimumDerivativeSolution& out
 }  // namespace
 
 bool solve_min_snap(const MinimumDerivativeProblem& problem, MinimumDerivativeSolution& out) {
-  return run<SnapStages::everything>(problem, out);
+  if (run<SnapStages::everything>(problem, out)) return true;
+  fallbacks.fetch_add(1, std::memory_order_relaxed);
+  return false;
+}
+
+long min_snap_fallbacks() {
+  return fallbacks.load(std::memory_order_relaxed);
 }
 
 bool snap_isa_supported(SnapIsa isa) {

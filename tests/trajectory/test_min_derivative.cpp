@@ -5,13 +5,29 @@
 #include <random>
 #include <vector>
 
+#include "../../src/trajectory/min_derivative_kernels.hpp"
 #include "dense_reference.hpp"
 #include "flatflight/error.hpp"
 #include "flatflight/trajectory/min_derivative.hpp"
 
 namespace ft = flatflight::trajectory;
+namespace fd = flatflight::trajectory::detail;
 
 namespace {
+
+// The instruction sets of the minimum-snap fast path that this processor runs.
+std::vector<fd::SnapIsa> supported_isas() {
+  std::vector<fd::SnapIsa> isas;
+  for (const auto isa : {fd::SnapIsa::portable, fd::SnapIsa::avx2, fd::SnapIsa::avx512})
+    if (fd::snap_isa_supported(isa)) isas.push_back(isa);
+  return isas;
+}
+
+// Forces one instruction set for a scope.
+struct ForcedIsa {
+  explicit ForcedIsa(fd::SnapIsa isa) { fd::set_snap_isa(isa); }
+  ~ForcedIsa() { fd::set_snap_isa(fd::SnapIsa::automatic); }
+};
 
 Eigen::MatrixXd random_waypoints(std::mt19937& gen, int dimension, int count) {
   std::uniform_real_distribution<double> u(-5.0, 5.0);
@@ -126,6 +142,17 @@ TEST(MinimumDerivative, MatchesDenseKktAcrossDurationScales) {
 }
 
 TEST(MinimumDerivative, ReferenceProblemCosts) {
+  // 13 significant digits (half a unit in the 13th), on every instruction set; J(10) is also
+  // the dense KKT reference's 3.7616921935425432e+06.
+  for (const auto isa : supported_isas()) {
+    const ForcedIsa forced(isa);
+    const long fallbacks = fd::min_snap_fallbacks();
+    EXPECT_NEAR(ft::solve_minimum_derivative(ft::reference_problem(10)).cost, 3.7616921935425e+06,
+                0.5e-6);
+    EXPECT_NEAR(ft::solve_minimum_derivative(ft::reference_problem(1000)).cost, 8.1870268977504e+07,
+                0.5e-5);
+    EXPECT_EQ(fd::min_snap_fallbacks(), fallbacks);
+  }
   const auto s10 = ft::solve_minimum_derivative(ft::reference_problem(10));
   EXPECT_NEAR(s10.cost, 3.761692193543e+06, 1e-11 * 3.761692193543e+06);
   const auto s1000 = ft::solve_minimum_derivative(ft::reference_problem(1000));
@@ -184,27 +211,34 @@ TEST(MinimumDerivative, FreeWaypointsAreSmoothThrough2kMinus2) {
   }
 }
 
+// 10^6 pieces (the fast path's streamed stores), on every instruction set: waypoints to 1e-12
+// of the problem's scale (|coordinates| <= 10 m).
 TEST(MinimumDerivative, MillionPiecesKeepWaypointsExact) {
   const int N = 1000000;
   const ft::MinimumDerivativeProblem p = ft::reference_problem(N);
-  const auto s = ft::solve_minimum_derivative(p);
-  double worst = 0.0, worst_velocity_jump = 0.0;
-  const auto& c = s.trajectory.coefficients();
-  for (int i = 0; i < N; ++i)
-    for (int d = 0; d < 3; ++d) {
-      const double* ci = c.data() + (static_cast<std::size_t>(i) * 3 + d) * 8;
-      double end = 0.0, velocity = 0.0;
-      for (int m = 7; m >= 0; --m) end = end + ci[m];  // tau = T = 1
-      for (int m = 7; m >= 1; --m) velocity += m * ci[m];
-      worst = std::max(worst, std::abs(end - p.value(i + 1, 0, d)));
-      worst = std::max(worst, std::abs(ci[0] - p.value(i, 0, d)));
-      const double next_velocity =
-          i + 1 < N ? c[(static_cast<std::size_t>(i + 1) * 3 + d) * 8 + 1] : 0.0;
-      worst_velocity_jump = std::max(worst_velocity_jump, std::abs(velocity - next_velocity));
-    }
-  EXPECT_LT(worst, 1e-9);
-  EXPECT_LT(worst_velocity_jump, 1e-9);
-  EXPECT_TRUE(std::isfinite(s.cost));
+  for (const auto isa : supported_isas()) {
+    const ForcedIsa forced(isa);
+    const long fallbacks = fd::min_snap_fallbacks();
+    const auto s = ft::solve_minimum_derivative(p);
+    EXPECT_EQ(fd::min_snap_fallbacks(), fallbacks);
+    double worst = 0.0, worst_velocity_jump = 0.0;
+    const auto& c = s.trajectory.coefficients();
+    for (int i = 0; i < N; ++i)
+      for (int d = 0; d < 3; ++d) {
+        const double* ci = c.data() + (static_cast<std::size_t>(i) * 3 + d) * 8;
+        double end = 0.0, velocity = 0.0;
+        for (int m = 7; m >= 0; --m) end = end + ci[m];  // tau = T = 1
+        for (int m = 7; m >= 1; --m) velocity += m * ci[m];
+        worst = std::max(worst, std::abs(end - p.value(i + 1, 0, d)));
+        worst = std::max(worst, std::abs(ci[0] - p.value(i, 0, d)));
+        const double next_velocity =
+            i + 1 < N ? c[(static_cast<std::size_t>(i + 1) * 3 + d) * 8 + 1] : 0.0;
+        worst_velocity_jump = std::max(worst_velocity_jump, std::abs(velocity - next_velocity));
+      }
+    EXPECT_LT(worst, 1e-12 * 10.0) << static_cast<int>(isa);
+    EXPECT_LT(worst_velocity_jump, 1e-9);
+    EXPECT_TRUE(std::isfinite(s.cost));
+  }
 }
 
 TEST(MinimumDerivative, RejectsBadInputAndUnderdeterminedProblems) {
@@ -327,6 +361,102 @@ TEST(MinimumDerivative, SixDecadesInOneProblemIsOptimalBlockByBlock) {
         const double optimal = ls.trajectory.derivative(r).coefficient(1, d, 0);
         EXPECT_NEAR(mine, optimal, 1e-9 * std::abs(optimal)) << "waypoint " << j << " r " << r;
       }
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// Waypoints in [-5, 5]^D, durations log-uniform over two decades (0.1 .. 10 s, both ends
+// taken), the end derivatives fixed to non-zero values: the standard pattern.
+ft::MinimumDerivativeProblem two_decade_problem(std::mt19937& gen, int dimension, int pieces) {
+  std::vector<double> T = random_durations(gen, pieces, 0.1, 10.0);
+  if (pieces >= 2) {
+    T[0] = 0.1;
+    T[pieces - 1] = 10.0;
+  }
+  ft::MinimumDerivativeProblem p(4, random_waypoints(gen, dimension, pieces + 1), T);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (const int j : {0, pieces})
+    for (int r = 1; r < 4; ++r)
+      for (int d = 0; d < dimension; ++d)
+        p.fix(j, r, d, u(gen) / std::pow(T[j == 0 ? 0 : pieces - 1], r));
+  return p;
+}
+
+// The fast path's edge cases against the dense KKT reference, on every instruction set: the
+// two chains meet at N / 2, so N = 1, 2, 3 leave one or both chains without a step and odd N
+// give the right chain one step more; 2 and 3 axes fill part of a 4-lane half, 4 all of it,
+// 5 two groups.
+TEST(MinimumDerivative, FastPathMatchesDenseKktForEverySizeAndInstructionSet) {
+  for (const auto isa : supported_isas()) {
+    const ForcedIsa forced(isa);
+    std::mt19937 gen(13);
+    int unique = 0, singular = 0;
+    const long fallbacks = fd::min_snap_fallbacks();
+    for (int D = 2; D <= 5; ++D)
+      for (int N = 1; N <= 9; ++N) {
+        const ft::MinimumDerivativeProblem p = two_decade_problem(gen, D, N);
+        ASSERT_TRUE(p.standard_pattern());
+        SCOPED_TRACE("isa " + std::to_string(static_cast<int>(isa)) + " D " + std::to_string(D) +
+                     " N " + std::to_string(N));
+        expect_matches_dense(p, 1e-10, &unique, &singular);
+      }
+    EXPECT_EQ(singular, 0);
+    EXPECT_EQ(fd::min_snap_fallbacks(), fallbacks);  // the fast path answered every one
+  }
+}
+
+// The AVX-512 and AVX2 paths against the portable one (no FMA): the same numbers within
+// rounding, amplified at most as the problem's conditioning amplifies it (the Cholesky kernel,
+// an independent computation, is the yardstick: it differs from them as much).
+TEST(MinimumDerivative, InstructionSetsAgreeToRounding) {
+  std::mt19937 gen(17);
+  struct Case {
+    ft::MinimumDerivativeProblem problem;
+    // Tolerances, relative to the cost and to the positions' size, max(10 m, |p(t)|) (next to
+    // a short piece a long one swings out to thousands of metres).
+    double cost, position;
+  };
+  std::vector<Case> cases;
+  cases.push_back({ft::reference_problem(1000), 1e-14, 1e-13});
+  {
+    ft::MinimumDerivativeProblem p(4, random_waypoints(gen, 5, 2002),
+                                   random_durations(gen, 2001, 0.5, 2.0));
+    cases.push_back({p, 1e-13, 1e-11});
+  }
+  // Adjacent durations up to 100 apart: double precision holds the positions to ~1e-7 here,
+  // whichever kernel computes them.
+  cases.push_back({two_decade_problem(gen, 3, 2000), 1e-12, 1e-6});
+  for (const Case& c : cases) {
+    const ft::MinimumDerivativeProblem& p = c.problem;
+    ft::MinimumDerivativeSolution portable;
+    {
+      const ForcedIsa forced(fd::SnapIsa::portable);
+      portable = ft::solve_minimum_derivative(p);
+    }
+    const auto cholesky = ft::solve_minimum_derivative(p, {.duration_gradient = true});
+    for (const auto isa : supported_isas()) {
+      const ForcedIsa forced(isa);
+      const auto s = ft::solve_minimum_derivative(p);
+      EXPECT_LE(std::abs(s.cost - portable.cost), c.cost * portable.cost) << static_cast<int>(isa);
+      double worst = 0.0, yardstick = 0.0;
+      for (int i = 0; i < p.piece_count(); ++i)
+        for (const double f : {0.0, 0.3, 0.7}) {
+          const double t = s.trajectory.start_time(i) + f * p.durations()[i];
+          const Eigen::VectorXd a = s.trajectory.evaluate(t), b = portable.trajectory.evaluate(t);
+          const double size = std::max(10.0, b.cwiseAbs().maxCoeff());
+          worst = std::max(worst, (a - b).cwiseAbs().maxCoeff() / size);
+          yardstick = std::max(yardstick,
+                               (cholesky.trajectory.evaluate(t) - b).cwiseAbs().maxCoeff() / size);
+        }
+      EXPECT_LE(worst, c.position) << static_cast<int>(isa);
+      EXPECT_LE(worst, 4.0 * yardstick + 1e-15) << static_cast<int>(isa);
+      std::printf("isa %d, %d pieces, %d axes: cost %.1e, positions %.1e (Cholesky %.1e)\n",
+                  static_cast<int>(isa), p.piece_count(), p.dimension(),
+                  std::abs(s.cost - portable.cost) / portable.cost, worst, yardstick);
+    }
   }
 }
 
