@@ -55,6 +55,7 @@ target_link_libraries(flatflight PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_options(flatflight PRIVATE ${FLATFLIGHT_WARNINGS})
 set_target_properties(flatflight PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME flatflight)
+include(cmake/report.cmake)  # the report's bundle, embedded into the library
 
 if(FLATFLIGHT_BUILD_APPS)
   file(GLOB FLATFLIGHT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/flatflight/*.cpp)

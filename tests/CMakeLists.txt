@@ -25,6 +25,8 @@ foreach(module ${FLATFLIGHT_TEST_MODULES})
   endif()
 endforeach()
 
+include(${CMAKE_CURRENT_SOURCE_DIR}/report/browser_tests.cmake)  # the report in Chromium
+
 # A downstream project built against the installed tree (find_package(flatflight CONFIG)).
 add_test(NAME install_downstream
   COMMAND ${CMAKE_COMMAND}

@@ -14,6 +14,7 @@
 #include "flatflight/io/atomic_file.hpp"
 #include "flatflight/model/presets.hpp"
 #include "flatflight/sim/monte_carlo.hpp"
+#include "report_hooks.hpp"
 
 namespace flatflight::cli {
 
@@ -188,6 +189,7 @@ int cmd_basin(const Arguments& argv) {
   j["omega_50"] = sim::rate_at_fraction(outcomes, 20, o.max_body_rate, 0.5);
   j["fraction_by_angle"] = bins_json(sim::fraction_by_angle(outcomes, 18));
   j["fraction_by_omega"] = bins_json(sim::fraction_by_rate(outcomes, 10, o.max_body_rate));
+  j["guarantee_boundary"] = basin_guarantee_boundary(vehicle, gains);
 
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
@@ -199,7 +201,7 @@ int cmd_basin(const Arguments& argv) {
               n.trials, n.converged,
               100.0 * static_cast<double>(n.converged) / static_cast<double>(n.trials),
               n.tracking_guaranteed, n.tracking_counterexamples);
-  return 0;
+  return write_run_report("basin", out_dir);
 }
 
 }  // namespace flatflight::cli

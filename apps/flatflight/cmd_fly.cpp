@@ -18,6 +18,7 @@
 #include "flatflight/sim/tracking.hpp"
 #include "flatflight/trajectory/refit.hpp"
 #include "plan_pipeline.hpp"
+#include "report_hooks.hpp"
 
 namespace flatflight::cli {
 namespace {
@@ -140,6 +141,7 @@ int cmd_fly(const Arguments& argv) {
       {"message", result.message},
   };
   io::write_file_atomically(out_dir / "summary.json", summary.dump(2) + "\n");
+  if (!from_file) copy_world_beside(source, out_dir);
 
   std::printf("flight (%s controller%s, %g Hz control, %g s physics step): RMS position error "
               "%s m, max %s m at t = %s s, final %s m, max tilt %s deg\n",
@@ -151,6 +153,7 @@ int cmd_fly(const Arguments& argv) {
               g(flight.max_position_error).c_str(), g(flight.max_position_error_time).c_str(),
               g(flight.final_position_error).c_str(), g(flight.max_tilt * 180.0 / M_PI).c_str());
   std::printf("outputs: %s/{trajectory.json, log.csv, summary.json}\n", out_dir.string().c_str());
+  const int report = write_run_report("fly", out_dir);
   if (result.diverged) {
     std::fprintf(stderr, "flatflight fly: error: %s (outputs kept up to then)\n",
                  result.message.c_str());
@@ -161,7 +164,7 @@ int cmd_fly(const Arguments& argv) {
                  vehicle.name().c_str(), feasibility.describe().c_str());
     return 3;  // flown and written anyway: the log shows what the limits did
   }
-  return 0;
+  return report;
 }
 
 }  // namespace flatflight::cli

@@ -11,7 +11,9 @@
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/io/waypoints.hpp"
 #include "flatflight/trajectory/refit.hpp"
+#include "flatflight/model/presets.hpp"
 #include "plan_pipeline.hpp"
+#include "report_hooks.hpp"
 
 namespace flatflight::cli {
 namespace {
@@ -127,7 +129,11 @@ int cmd_plan(const Arguments& argv) {
                  max_pieces > 0 ? "" : " (--max-pieces 31)");
   }
   std::printf("wrote: %s (%s)\n", out.c_str(), io::to_string(format).c_str());
-  return 0;
+  const std::filesystem::path out_path(out);
+  return write_run_report(
+      "plan", out_path.has_parent_path() ? out_path.parent_path() : ".",
+      plan_report_options(written, model::preset("crazyflie"), file.source,
+                          format == io::TrajectoryFormat::samples ? "" : out_path.filename().string()));
 }
 
 }  // namespace flatflight::cli

@@ -13,5 +13,6 @@ int cmd_flat(const Arguments& args);   // sample a trajectory through the flatne
 int cmd_plan(const Arguments& args);   // minimum-snap planning through waypoints
 int cmd_basin(const Arguments& args);  // Monte Carlo basin of attraction
 int cmd_fly(const Arguments& args);    // plan, check and fly a trajectory (the main job)
+int cmd_report(const Arguments& args); // report.html from a run's outputs
 
 }  // namespace flatflight::cli
