@@ -143,6 +143,7 @@ int write_figures(const std::string& command, const fs::path& report, const fs::
   };
   // The script comes on standard input (python3 reads all of it before running it).
   const std::string cmd = quote(python) + " - " + quote(report.string()) + " " + quote(out_dir.string());
+  std::fflush(stdout);  // our lines before the script's
   FILE* pipe = popen(cmd.c_str(), "w");
   if (!pipe) {
     std::fprintf(stderr, "flatflight %s: error: --figures: cannot run %s\n", command.c_str(), python.c_str());

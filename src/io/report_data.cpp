@@ -229,6 +229,14 @@ constexpr UnitSuffix kUnits[] = {{"_mps2", "m/s^2"}, {"_mps", "m/s"}, {"_radps",
 
 // "max_position_error_m" -> ("max position error", "m").
 std::pair<std::string, std::string> label_and_unit(const std::string& key) {
+  // Keys of flatflight basin's summary that carry no unit suffix.
+  static const std::map<std::string, std::string> kKnown = {
+      {"smallest_failed_angle", "rad"}, {"omega_50", "rad/s"}, {"lambda_min_J", "kg m^2"}};
+  if (const auto it = kKnown.find(key); it != kKnown.end()) {
+    std::string label = key;
+    std::replace(label.begin(), label.end(), '_', ' ');
+    return {label, it->second};
+  }
   std::string base = key, unit;
   for (const auto& u : kUnits) {
     const std::string s = u.suffix;
@@ -326,7 +334,9 @@ json read_criteria(const JsonAt& s, const std::vector<VehicleInfo>& vehicles, in
     out.push_back(criterion(*name, v >= 0 ? json(v) : json(nullptr), value,
                             limit ? json(*limit) : json(nullptr), comparison, unit, *passed));
     if (const auto series = c.string("series"); series && limit) {
-      series_limits[{v, *series}].push_back(hline(*limit, *name + " limit"));
+      // Angles are plotted in degrees; criteria state them in radians.
+      const double scale = *series == "attitude_error" || *series == "tilt" ? kDeg : 1.0;
+      series_limits[{v, *series}].push_back(hline(*limit * scale, *name + " limit"));
     }
   }
   return out;
@@ -940,9 +950,16 @@ void Builder::fly_or_run(ReportKind kind) {
                               {"speed", "Speed, every vehicle", "speed (m/s)"}};
     json plots = json::array();
     for (const auto& k : kinds) {
-      json tr = json::array();
+      json tr = json::array(), h = json::array();
       for (const auto& o : overview) if (o["plot"] == k.key) tr.push_back(o["trace"]);
-      if (!tr.empty()) plots.push_back(plot(std::string("all-") + k.key, k.title, k.y, tr));
+      // The vehicles' criteria on this series, each limit once.
+      for (const auto& [key, lines] : series_limits_) {
+        if (key.second != k.key) continue;
+        for (const auto& l : lines) {
+          if (std::none_of(h.begin(), h.end(), [&](const json& e) { return e["y"] == l["y"]; })) h.push_back(l);
+        }
+      }
+      if (!tr.empty()) plots.push_back(plot(std::string("all-") + k.key, k.title, k.y, tr, h));
     }
     if (!plots.empty()) groups_.insert(groups_.begin(), json{{"id", "all"}, {"title", "All vehicles"}, {"vehicle", nullptr}, {"plots", plots}});
   }
@@ -1149,7 +1166,7 @@ void Builder::basin() {
   };
   json scatter = json::array({markers("converged", conv, "good", "circle", 5), markers("failed", fail, "bad", "x", 6)});
   if (guaranteed >= 0) {
-    scatter.push_back(markers("guaranteed", guar, "c0", "circle-open", 8));
+    scatter.push_back(markers("guaranteed", guar, "c2", "circle-open", 8));
     scatter.push_back(markers("guaranteed but failed", counter, "ink", "diamond", 9));
   }
   json boundary = json::array();

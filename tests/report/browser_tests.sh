@@ -27,6 +27,7 @@ case "$case_name" in
     check "${reports[@]}"
     ;;
   plan)
+    mkdir -p "$work/window" "$work/survey"
     "$cli" plan "$src/scenarios/waypoints/window.yaml" --out "$work/window/trajectory.json" >/dev/null
     "$cli" plan "$src/scenarios/waypoints/survey.yaml" --out "$work/survey/survey.csv" >/dev/null
     check "plan-window=$work/window/report.html" "plan-survey=$work/survey/report.html"

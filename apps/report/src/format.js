@@ -3,7 +3,7 @@
 export const COMPONENT = ['#e4572e', '#17a673', '#2f6fdf', '#7c3aed', '#f59e0b', '#0891b2', '#db2777', '#65a30d'];
 export const VEHICLE = ['#2563eb', '#ea580c', '#16a34a', '#9333ea', '#0d9488', '#e11d48', '#ca8a04', '#4f46e5'];
 export const NAMED = { limit: '#b91c1c', guide: '#9ca3af', good: '#16a34a', bad: '#dc2626', ink: '#111827' };
-export const PHASE = ['#dbeafe', '#fde68a', '#d1fae5', '#fbcfe8', '#e9d5ff', '#fed7aa', '#ccfbf1', '#e5e7eb'];
+export const PHASE = ['#dbeafe', '#fef3c7', '#dcfce7', '#fce7f3', '#ede9fe', '#ffedd5', '#ccfbf1', '#f1f5f9'];
 
 export function vehicleColor(data, i) {
   const v = data.vehicles && data.vehicles[i];

@@ -41,9 +41,8 @@ function replaySection(app, data, timeline) {
   for (const c of data.contacts || []) bar.append(el('div', { class: 'ff-tick', title: `contact ${c.label} at ${num(c.time)} s`, style: `left:${(100 * (c.time - timeline.t0)) / span}%` }));
   const time = el('span', { class: 'ff-time', id: 'ff-time' });
   const snaps = el('button', { class: 'ff-btn', text: 'snapshots', title: 'the vehicle at equal spacing along its path', onclick: () => { snaps.classList.toggle('on'); view.setSnapshots(snaps.classList.contains('on')); } });
-  const scale = el('select', { class: 'ff-select', title: 'vehicle drawing scale', onchange: (e) => view.setScale(Number(e.target.value)) },
-    [1, 2, 3, 5, 10, 20].map((s) => el('option', { value: s, selected: s === view.scaleFactor, text: s === 1 ? 'to scale' : `x${s}` })));
-  if (view.ok && ![1, 2, 3, 5, 10, 20].includes(view.scaleFactor)) scale.prepend(el('option', { value: view.scaleFactor, selected: true, text: `x${view.scaleFactor}` }));
+  const scale = el('select', { class: 'ff-select', title: 'vehicle drawing scale (auto: true size when near, enlarged to stay visible when far)', onchange: (e) => view.setScale(Number(e.target.value)) },
+    [0, 1, 2, 5, 10, 20].map((s) => el('option', { value: s, selected: s === view.scaleFactor, text: s === 0 ? 'auto' : s === 1 ? 'to scale' : `x${s}` })));
   card.append(el('div', { class: 'ff-controls' }, play, el('label', { class: 'ff-label' }, 'speed', speed), bar, time, snaps, el('label', { class: 'ff-label' }, 'vehicle', scale)));
   timeline.on((t) => {
     play.textContent = timeline.playing ? 'Pause' : 'Play';

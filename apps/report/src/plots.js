@@ -56,7 +56,7 @@ function traceOf(data, t, plot) {
     const open = /open/.test(t.symbol || '');
     return {
       type: 'scatter', mode: 'markers', name: t.name, x: t.x, y: t.y,
-      marker: { color: open ? 'rgba(0,0,0,0)' : c, symbol: t.symbol || 'circle', size: t.size || 5, opacity: open ? 1 : 0.7, line: { color: c, width: open ? 1.2 : 0 } },
+      marker: { color: c, symbol: t.symbol || 'circle', size: t.size || 5, opacity: open ? 0.9 : 0.7, line: { color: c, width: open ? 1.4 : 0 } },
       hovertemplate: '%{x:.3g}, %{y:.3g}<extra>' + t.name + '</extra>',
     };
   }
@@ -100,11 +100,18 @@ function layoutOf(data, plot, group) {
   }
   if (isTime) {
     const v = group.vehicle;
-    const phases = (data.phases || []).filter((p) => v === null || v === undefined || p.vehicle === v || p.vehicle === -1);
+    const seen = new Set();
+    const phases = (data.phases || []).filter((p) => {
+      if (!(v === null || v === undefined || p.vehicle === v || p.vehicle === -1)) return false;
+      const key = `${p.name}|${p.start}|${p.end}`;  // the same phase of several vehicles once
+      if (seen.has(key)) return false;
+      seen.add(key);
+      return true;
+    });
     const names = [...new Set((data.phases || []).map((p) => p.name))];
     for (const p of phases) {
       const fill = PHASE[names.indexOf(p.name) % PHASE.length];
-      shapes.push({ type: 'rect', xref: 'x', x0: p.start, x1: p.end, yref: 'paper', y0: 0, y1: 1, fillcolor: fill, opacity: 0.55, line: { width: 0 }, layer: 'below' });
+      shapes.push({ type: 'rect', xref: 'x', x0: p.start, x1: p.end, yref: 'paper', y0: 0, y1: 1, fillcolor: fill, opacity: 0.7, line: { width: 0 }, layer: 'below' });
       annotations.push({ xref: 'x', x: (p.start + p.end) / 2, yref: 'paper', y: 1, yanchor: 'top', text: p.name, showarrow: false, font: { size: 10, color: '#475569' } });
     }
     for (const w of data.waypoints || []) {
@@ -131,6 +138,10 @@ function layoutOf(data, plot, group) {
     hovermode: isTime ? 'x unified' : 'closest',
     bargap: 0.04,
   };
+  if (!isTime) {
+    layout.legend = { orientation: 'h', x: 0, xanchor: 'left', y: -0.16, yanchor: 'top', font: { size: 10.5 } };
+    layout.margin.b = 54;
+  }
   if (plot.x_range) layout.xaxis.range = plot.x_range;
   if (plot.y_range) layout.yaxis.range = plot.y_range;
   if (isTime && data.time_range && data.time_range[1] > data.time_range[0]) layout.xaxis.range = data.time_range;

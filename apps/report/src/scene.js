@@ -183,7 +183,7 @@ export class SceneView {
     const step = niceStep(extent / 8);
     const half = Math.ceil((extent * 0.9) / step) * step;
     const ground = new THREE.Mesh(new THREE.PlaneGeometry(2 * half + 2 * step, 2 * half + 2 * step),
-      new THREE.MeshPhongMaterial({ color: 0xeef1f5, shininess: 0 }));
+      new THREE.MeshPhongMaterial({ color: 0xdfe4eb, shininess: 0 }));
     ground.position.set(Math.round(centre.x / step) * step, Math.round(centre.y / step) * step, zGround - 1e-4 * extent);
     ground.receiveShadow = true;
     scene.add(ground);
@@ -256,24 +256,22 @@ export class SceneView {
     }
 
     // Waypoints (the trajectory's knots).
-    const wpMat = new THREE.MeshPhongMaterial({ color: 0xffffff, shininess: 60 });
+    const wpMat = new THREE.MeshPhongMaterial({ color: 0xffffff, shininess: 60, transparent: true, opacity: 0.65 });
     for (const w of data.waypoints || []) {
-      const r = extent / 160;
+      const r = extent / 320;
       const m = new THREE.Mesh(new THREE.SphereGeometry(r, 16, 12), wpMat);
       m.position.set(...w.position);
       scene.add(m);
     }
 
     // Vehicles, paths, trails.
-    const vehicleScale = this.defaultScale();
-    this.scaleFactor = vehicleScale;
+    this.scaleFactor = this.defaultScale();
     data.vehicles.forEach((v, i) => {
       const color = new THREE.Color(vehicleColor(data, i));
       if (v.reference) line(v.reference, 0x475569, 1.6, true, 0.9);
       const full = line(v.path, color, 2.2, false, v.reference ? 0.35 : 0.55);
       const trail = line(v.path, color, 3.2, false);
       const quad = buildQuadrotor(v.geometry, color, false);
-      quad.scale.setScalar(vehicleScale);
       quad.traverse((o) => { if (o.isMesh) o.castShadow = true; });
       scene.add(quad);
       this.vehicles.push({ data: v, quad, trail, full, angle: 0, color });
@@ -301,7 +299,7 @@ export class SceneView {
       (world.windows || []).length ? el('div', {}, el('span', { class: 'ff-sw', style: 'background:#f59e0b;height:6px' }), 'window frame') : null,
       (world.boxes || []).length + (world.polytopes || []).length ? el('div', {}, el('span', { class: 'ff-sw', style: 'background:#64748b;height:6px' }), 'obstacle') : null,
       (data.waypoints || []).length ? el('div', {}, el('span', { class: 'ff-sw', style: 'background:#fff;border:1px solid #0f172a;height:7px;width:7px;border-radius:50%' }), 'waypoint') : null,
-      el('div', { style: 'color:#6b7280;margin-top:2px' }, `grid ${num(step)} m`, vehicleScale !== 1 ? `, vehicles drawn x${num(vehicleScale, 2)}` : ', vehicles to scale'));
+      el('div', { style: 'color:#6b7280;margin-top:2px' }, `grid ${num(step)} m, `, this.scaleNote = el('span')));
     this.legend = legend;
     view.append(legend);
     const views = el('div', { class: 'ff-views' });
@@ -318,19 +316,35 @@ export class SceneView {
     this.update(this.timeline.t);
   }
 
-  defaultScale() {
-    const world = this.data.world || {};
-    const tip = Math.max(...this.data.vehicles.map((v) => v.geometry.tip_to_tip || 0.1), 1e-3);
-    if ((world.windows || []).length) return 1;  // a window is sized to the vehicle: draw both to scale
-    const wanted = this.extent / 30;
-    return tip >= wanted ? 1 : Math.min(10, Math.max(1, Math.round(wanted / tip)));
-  }
+  // 0: auto, each vehicle drawn at least MIN_PIXELS across (true size when the camera is
+  // close enough); otherwise a fixed factor.
+  defaultScale() { return 0; }
 
   setScale(s) {
     this.scaleFactor = s;
-    for (const v of this.vehicles) v.quad.scale.setScalar(s);
-    for (const g of this.ghosts) g.scale.setScalar(s);
     this.render();
+  }
+
+  applyScale() {
+    const MIN_PIXELS = 30;
+    const h = this.view.clientHeight || 500;
+    const k = 2 * Math.tan((this.camera.fov * Math.PI) / 360);
+    let shown = 1;
+    const fit = (obj, tip) => {
+      let s = this.scaleFactor;
+      if (!s) {
+        const d = Math.max(this.camera.position.distanceTo(obj.position), 1e-6);
+        s = Math.max(1, (MIN_PIXELS * d * k) / (h * tip));
+      }
+      obj.scale.setScalar(s);
+      return s;
+    };
+    this.vehicles.forEach((v, i) => {
+      const s = fit(v.quad, v.data.geometry.tip_to_tip || 0.1);
+      if (i === 0) shown = s;
+    });
+    for (const g of this.ghosts) fit(g, g.userData.tip);
+    if (this.scaleNote) this.scaleNote.textContent = shown > 1.05 ? `vehicles drawn x${num(shown, 2)}` : 'vehicles to scale';
   }
 
   setView(name) {
@@ -347,8 +361,13 @@ export class SceneView {
       const w = this.data.world.windows[0];
       const { n, l } = frameBasis(w);
       c.set(...w.center);
-      d = n.clone().multiplyScalar(-0.8).addScaledVector(l, 0.35).add(new THREE.Vector3(0, 0, 0.25)).normalize();
-      dist = Math.max(6 * w.long_side, 0.8);
+      // From ahead of the opening, off to one side and a little above: the roll reads.
+      const up = new THREE.Vector3(0, 0, 1);
+      let side = new THREE.Vector3().crossVectors(up, n);
+      if (side.lengthSq() < 1e-9) side = l.clone();
+      side.normalize();
+      d = n.clone().multiplyScalar(-0.62).addScaledVector(side, -0.62).addScaledVector(up, 0.3).normalize();
+      dist = Math.max(4.5 * w.long_side, 0.6);
     }
     this.camera.position.copy(c).addScaledVector(d, dist);
     this.controls.target.copy(c);
@@ -432,7 +451,7 @@ export class SceneView {
           const g = buildQuadrotor(v.data.geometry, v.color, true);
           g.position.copy(p);
           g.quaternion.copy(q);
-          g.scale.setScalar(this.scaleFactor);
+          g.userData.tip = v.data.geometry.tip_to_tip || 0.1;
           this.scene.add(g);
           this.ghosts.push(g);
         }
@@ -458,6 +477,7 @@ export class SceneView {
     requestAnimationFrame(() => {
       this.pending = false;
       const started = performance.now();
+      this.applyScale();
       this.renderer.render(this.scene, this.camera);
       this.rendered = (this.rendered || 0) + 1;
       if (this.rendered === 1) this.firstFrameMs = performance.now() - started;
