@@ -130,10 +130,11 @@ int cmd_plan(const Arguments& argv) {
   }
   std::printf("wrote: %s (%s)\n", out.c_str(), io::to_string(format).c_str());
   const std::filesystem::path out_path(out);
-  return write_run_report(
-      "plan", out_path.has_parent_path() ? out_path.parent_path() : ".",
-      plan_report_options(written, model::preset("crazyflie"), file.source,
-                          format == io::TrajectoryFormat::samples ? "" : out_path.filename().string()));
+  io::ReportOptions report = plan_report_options(
+      written, model::preset("crazyflie"), file.source,
+      format == io::TrajectoryFormat::samples ? "" : out_path.filename().string());
+  report.world = world_beside(args.positionals()[0]);
+  return write_run_report("plan", out_path.has_parent_path() ? out_path.parent_path() : ".", report);
 }
 
 }  // namespace flatflight::cli

@@ -17,9 +17,11 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::vector<OptionSpec> kSpecs = {
-    {"kind", true, "--kind KIND         fly | plan | basin | run (default: from the folder's files)"},
+    {"kind", true,
+     "--kind KIND         fly | plan | basin | run (default: from the folder's files)"},
     {"world", true, "--world FILE        obstacles and windows to draw (default: DIR/world.json)"},
-    {"vehicle", true, "--vehicle PRESET    plan reports: the vehicle whose limits apply (default crazyflie)"},
+    {"vehicle", true,
+     "--vehicle PRESET    plan reports: the vehicle whose limits apply (default crazyflie)"},
     {"out", true, "--out FILE          where to write the report (default DIR/report.html)"},
     {"figures", false, "--figures           also write every plot as PNG and SVG (matplotlib)"},
     {"figures-dir", true, "--figures-dir DIR   where --figures writes (default DIR/figures)"},
@@ -36,13 +38,14 @@ bool is_plan_folder(const fs::path& dir) {
 int cmd_report(const Arguments& argv) {
   const Args args(argv, kSpecs);
   if (args.help_requested()) {
-    std::printf("%s", format_help("flatflight report (DIR | TRAJECTORY) [options]",
-                                  "Writes report.html, one self-contained page (opens offline): "
-                                  "the summary, a 3D replay and the time plots of the run in DIR "
-                                  "(the outputs of fly, plan, basin or run; docs/report.md), or of a "
-                                  "trajectory file through the flatness map.",
-                                  kSpecs)
-                          .c_str());
+    std::printf("%s",
+                format_help("flatflight report (DIR | TRAJECTORY) [options]",
+                            "Writes report.html, one self-contained page (opens offline): "
+                            "the summary, a 3D replay and the time plots of the run in DIR "
+                            "(the outputs of fly, plan, basin or run; docs/report.md), or of a "
+                            "trajectory file through the flatness map.",
+                            kSpecs)
+                    .c_str());
     return 0;
   }
   if (args.positionals().size() != 1) {
@@ -87,7 +90,8 @@ int cmd_report(const Arguments& argv) {
   if (!io::report_bundle_available()) return 1;
   if (args.has("figures")) {
     const fs::path report = out.value_or(dir / "report.html");
-    const fs::path figures = args.has("figures-dir") ? fs::path(args.string("figures-dir")) : dir / "figures";
+    const fs::path figures =
+        args.has("figures-dir") ? fs::path(args.string("figures-dir")) : dir / "figures";
     return write_figures("report", report, figures);
   }
   return 0;

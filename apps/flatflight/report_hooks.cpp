@@ -38,11 +38,17 @@ int write_run_report(const std::string& command, const fs::path& dir,
   }
 }
 
-bool copy_world_beside(const fs::path& waypoints, const fs::path& dir) {
+std::optional<fs::path> world_beside(const fs::path& waypoints) {
   fs::path world = waypoints;
   world.replace_extension(".world.json");
-  if (!fs::is_regular_file(world)) return false;
-  io::write_file_atomically(dir / "world.json", io::read_file(world));
+  if (!fs::is_regular_file(world)) return std::nullopt;
+  return world;
+}
+
+bool copy_world_beside(const fs::path& waypoints, const fs::path& dir) {
+  const auto world = world_beside(waypoints);
+  if (!world) return false;
+  io::write_file_atomically(dir / "world.json", io::read_file(*world));
   return true;
 }
 
@@ -50,10 +56,10 @@ io::ReportTable flat_samples(const trajectory::PiecewisePolynomial& trajectory,
                              const model::Vehicle& vehicle, long count) {
   io::ReportTable table;
   table.source = "flatness map";
-  table.names = {"t",  "x",  "y",  "z",  "vx", "vy", "vz", "ax", "ay", "az", "jx", "jy",
-                 "jz", "sx", "sy", "sz", "yaw", "qw", "qx", "qy", "qz", "wx", "wy", "wz",
-                 "thrust"};
-  for (int i = 0; i < vehicle.rotor_count(); ++i) table.names.push_back("f" + std::to_string(i + 1));
+  table.names = {"t",  "x",  "y",  "z",   "vx", "vy", "vz", "ax", "ay", "az", "jx", "jy",    "jz",
+                 "sx", "sy", "sz", "yaw", "qw", "qx", "qy", "qz", "wx", "wy", "wz", "thrust"};
+  for (int i = 0; i < vehicle.rotor_count(); ++i)
+    table.names.push_back("f" + std::to_string(i + 1));
   table.columns.assign(table.names.size(), {});
   const double T = trajectory.total_duration();
   count = std::max(count, 2L);
@@ -109,10 +115,9 @@ nlohmann::json basin_guarantee_boundary(const model::Vehicle& vehicle,
   constexpr int kSteps = 180;
   for (int i = 0; i <= kSteps; ++i) {
     const double a = M_PI * i / kSteps;
-    const control::BasinMargins m =
-        control::basin_margins(math::exp_so3(Eigen::Vector3d(a, 0.0, 0.0)),
-                               Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(),
-                               vehicle.inertia(), gains);
+    const control::BasinMargins m = control::basin_margins(
+        math::exp_so3(Eigen::Vector3d(a, 0.0, 0.0)), Eigen::Matrix3d::Identity(),
+        Eigen::Vector3d::Zero(), vehicle.inertia(), gains);
     angle.push_back(a);
     tracking.push_back(m.psi < 1.0 ? std::sqrt(std::max(0.0, m.tracking_rate_bound)) : 0.0);
     attitude.push_back(m.psi < 2.0 ? std::sqrt(std::max(0.0, m.attitude_rate_bound)) : 0.0);
@@ -130,23 +135,27 @@ int write_figures(const std::string& command, const fs::path& report, const fs::
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) {
-    std::fprintf(stderr, "flatflight %s: error: --figures: cannot create %s: %s\n",
-                 command.c_str(), out_dir.string().c_str(), ec.message().c_str());
+    std::fprintf(stderr, "flatflight %s: error: --figures: cannot create %s: %s\n", command.c_str(),
+                 out_dir.string().c_str(), ec.message().c_str());
     return 1;
   }
   const char* env = std::getenv("FLATFLIGHT_PYTHON");
-  const std::string python = env && *env ? env : fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string python = env && *env                      ? env
+                             : fs::exists("/usr/bin/python3") ? "/usr/bin/python3"
+                                                              : "python3";
   const auto quote = [](const std::string& s) {
     std::string q = "'";
     for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
     return q + "'";
   };
   // The script comes on standard input (python3 reads all of it before running it).
-  const std::string cmd = quote(python) + " - " + quote(report.string()) + " " + quote(out_dir.string());
+  const std::string cmd =
+      quote(python) + " - " + quote(report.string()) + " " + quote(out_dir.string());
   std::fflush(stdout);  // our lines before the script's
   FILE* pipe = popen(cmd.c_str(), "w");
   if (!pipe) {
-    std::fprintf(stderr, "flatflight %s: error: --figures: cannot run %s\n", command.c_str(), python.c_str());
+    std::fprintf(stderr, "flatflight %s: error: --figures: cannot run %s\n", command.c_str(),
+                 python.c_str());
     return 1;
   }
   // A python that exits early must not take this process down with SIGPIPE.

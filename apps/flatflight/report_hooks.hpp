@@ -22,7 +22,8 @@ int write_run_report(const std::string& command, const std::filesystem::path& di
                      const std::optional<std::filesystem::path>& output = {});
 
 // A waypoint file's world for the report: WAYPOINTS' sibling STEM.world.json (docs/report.md),
-// copied to DIR/world.json when it exists. Returns whether it did.
+// when it exists; copy_world_beside copies it to DIR/world.json and returns whether it did.
+std::optional<std::filesystem::path> world_beside(const std::filesystem::path& waypoints);
 bool copy_world_beside(const std::filesystem::path& waypoints, const std::filesystem::path& dir);
 
 // The flatness map along a trajectory, `flatflight flat`'s columns, at `count` evenly spaced

@@ -26,7 +26,7 @@ const browser = await chromium.launch({
 });
 const page = await browser.newPage({ viewport: { width, height: 1000 }, deviceScaleFactor: 1 });
 page.on('pageerror', (e) => { console.error(`page error: ${e.message}`); process.exitCode = 1; });
-await page.goto('file://' + resolve(report));
+await page.goto('file://' + resolve(report) + '#hq');  // full 3D quality on the software rasteriser
 await page.waitForFunction(() => window.__ffReport && (window.__ffReport.ready || window.__ffReport.errors.length), null, { timeout: 120000 });
 await page.evaluate(async ([v, t, s, f, g]) => {
   const r = window.__ffReport;

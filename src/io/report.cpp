@@ -17,14 +17,18 @@ namespace {
 constexpr std::string_view kDataMarker = "<!--FLATFLIGHT_REPORT_DATA-->";
 }
 
-bool report_bundle_available() { return !detail::report_template_text().empty(); }
+bool report_bundle_available() {
+  return !detail::report_template_text().empty();
+}
 
 const char* report_bundle_missing_message() {
   return "this flatflight was built without the report's front-end (apps/report needs node and "
          "npm at build time): run scripts/setup, then reconfigure and rebuild";
 }
 
-std::string_view report_figures_script() { return detail::report_figures_text(); }
+std::string_view report_figures_script() {
+  return detail::report_figures_text();
+}
 
 std::string escape_json_for_script(std::string_view json) {
   std::string out;

@@ -36,11 +36,16 @@ ReportKind parse_report_kind(std::string_view name) {
 
 const char* to_string(ReportKind kind) {
   switch (kind) {
-    case ReportKind::kFly: return "fly";
-    case ReportKind::kPlan: return "plan";
-    case ReportKind::kBasin: return "basin";
-    case ReportKind::kRun: return "run";
-    case ReportKind::kAuto: break;
+    case ReportKind::kFly:
+      return "fly";
+    case ReportKind::kPlan:
+      return "plan";
+    case ReportKind::kBasin:
+      return "basin";
+    case ReportKind::kRun:
+      return "run";
+    case ReportKind::kAuto:
+      break;
   }
   return "auto";
 }
@@ -74,10 +79,18 @@ namespace {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
+using detail::add_metrics;
+using detail::criterion;
+using detail::details_of;
 using detail::JsonAt;
+using detail::read_criteria;
+using detail::read_world_json;
+using detail::standard_criteria;
+using detail::vehicle_index;
 
 constexpr double kUnlimited = 1e299;  // model::Limits uses 1e300 for "no limit"
-constexpr double kDeg = 180.0 / M_PI;
+using detail::hline;
+using detail::kDeg;
 
 // Display rounding: `digits` significant digits, so the page stays small.
 double rounded(double v, int digits) {
@@ -106,7 +119,8 @@ struct Plots {
   std::size_t buckets;
 
   json trace(const std::string& name, const std::vector<double>& t, const std::vector<double>& v,
-             const std::string& color, double scale = 1.0, const std::string& dash = "solid") const {
+             const std::string& color, double scale = 1.0,
+             const std::string& dash = "solid") const {
     const auto idx = min_max_indices(v, buckets);
     return {{"name", name},
             {"mode", "lines"},
@@ -117,16 +131,15 @@ struct Plots {
   }
 };
 
-json plot(const std::string& id, const std::string& title, const std::string& y_label,
-          json traces, json hlines = json::array()) {
-  return {{"id", id},          {"title", title},   {"type", "time"},
-          {"x_label", "time (s)"}, {"y_label", y_label}, {"traces", std::move(traces)},
+json plot(const std::string& id, const std::string& title, const std::string& y_label, json traces,
+          json hlines = json::array()) {
+  return {{"id", id},
+          {"title", title},
+          {"type", "time"},
+          {"x_label", "time (s)"},
+          {"y_label", y_label},
+          {"traces", std::move(traces)},
           {"hlines", std::move(hlines)}};
-}
-
-json hline(double y, const std::string& label, const std::string& color = "limit",
-           const std::string& dash = "dash") {
-  return {{"y", rounded(y, 7)}, {"label", label}, {"color", color}, {"dash", dash}};
 }
 
 const std::vector<double>& column(const ReportTable& t, int c) {
@@ -217,208 +230,6 @@ std::optional<model::Vehicle> preset_or_note(const std::string& name, double sca
   }
 }
 
-// ---- summary tables ----------------------------------------------------------------------
-
-struct UnitSuffix {
-  const char* suffix;
-  const char* unit;
-};
-constexpr UnitSuffix kUnits[] = {{"_mps2", "m/s^2"}, {"_mps", "m/s"}, {"_radps", "rad/s"},
-                                 {"_rad", "rad"},    {"_m", "m"},     {"_s", "s"},
-                                 {"_n", "N"},        {"_hz", "Hz"}};
-
-// "max_position_error_m" -> ("max position error", "m").
-std::pair<std::string, std::string> label_and_unit(const std::string& key) {
-  // Keys of flatflight basin's summary that carry no unit suffix.
-  static const std::map<std::string, std::string> kKnown = {
-      {"smallest_failed_angle", "rad"}, {"omega_50", "rad/s"}, {"lambda_min_J", "kg m^2"}};
-  if (const auto it = kKnown.find(key); it != kKnown.end()) {
-    std::string label = key;
-    std::replace(label.begin(), label.end(), '_', ' ');
-    return {label, it->second};
-  }
-  std::string base = key, unit;
-  for (const auto& u : kUnits) {
-    const std::string s = u.suffix;
-    if (base.size() > s.size() && base.compare(base.size() - s.size(), s.size(), s) == 0) {
-      base = base.substr(0, base.size() - s.size());
-      unit = u.unit;
-      break;
-    }
-  }
-  std::replace(base.begin(), base.end(), '_', ' ');
-  return {base, unit};
-}
-
-json metric(const json& vehicle, const std::string& label, double value, const std::string& unit) {
-  return {{"vehicle", vehicle}, {"label", label}, {"value", value}, {"unit", unit}};
-}
-
-// Numeric keys of an object as metrics (skipping `skip`).
-void add_metrics(const json& object, const json& vehicle, json& metrics,
-                 const std::vector<std::string>& skip = {}) {
-  if (!object.is_object()) return;
-  for (const auto& [key, v] : object.items()) {
-    if (!v.is_number() || v.is_boolean()) continue;
-    if (std::find(skip.begin(), skip.end(), key) != skip.end()) continue;
-    const auto [label, unit] = label_and_unit(key);
-    metrics.push_back(metric(vehicle, label, v.get<double>(), unit));
-  }
-}
-
-json details_of(const json& summary) {
-  json d = json::array();
-  if (!summary.is_object()) return d;
-  for (const auto& [key, v] : summary.items()) {
-    if (v.is_string()) {
-      d.push_back({key, v.get<std::string>()});
-    } else if (v.is_boolean()) {
-      d.push_back({key, v.get<bool>() ? "true" : "false"});
-    } else if (v.is_number_integer()) {
-      d.push_back({key, std::to_string(v.get<long long>())});
-    } else if (v.is_number()) {
-      d.push_back({key, format_double(v.get<double>())});
-    }
-  }
-  return d;
-}
-
-json criterion(const std::string& name, const json& vehicle, const json& value, const json& limit,
-               const std::string& comparison, const std::string& unit, const json& passed) {
-  return {{"name", name},   {"vehicle", vehicle},       {"value", value}, {"limit", limit},
-          {"comparison", comparison}, {"unit", unit}, {"passed", passed}};
-}
-
-// The contract's criteria array: {name, vehicle?, value, limit?, comparison?, unit?, passed,
-// series?}. Vehicle names become indices.
-json read_criteria(const JsonAt& s, const std::vector<VehicleInfo>& vehicles, int vehicle_default,
-                   std::map<std::pair<int, std::string>, json>& series_limits);
-
-int vehicle_index(const JsonAt& item, const char* key, const std::vector<VehicleInfo>& vehicles) {
-  if (!item.has(key)) return -1;
-  const json& v = item.value.at(key);
-  if (v.is_number_integer()) {
-    const long long i = v.get<long long>();
-    if (i < 0 || i >= static_cast<long long>(vehicles.size())) {
-      item.fail(item.key_path(key), "no vehicle " + std::to_string(i) + " (there are " +
-                                        std::to_string(vehicles.size()) + ")");
-    }
-    return static_cast<int>(i);
-  }
-  if (v.is_string()) {
-    for (std::size_t i = 0; i < vehicles.size(); ++i) {
-      if (vehicles[i].name == v.get<std::string>()) return static_cast<int>(i);
-    }
-    item.fail(item.key_path(key), "no vehicle named '" + v.get<std::string>() + "'");
-  }
-  item.fail(item.key_path(key), "expected a vehicle name or index");
-}
-
-json read_criteria(const JsonAt& s, const std::vector<VehicleInfo>& vehicles, int vehicle_default,
-                   std::map<std::pair<int, std::string>, json>& series_limits) {
-  json out = json::array();
-  for (const JsonAt& c : s.objects("criteria")) {
-    const auto name = c.string("name");
-    if (!name) c.fail(c.key_path("name"), "missing (every criterion has a name)");
-    const auto passed = c.boolean("passed");
-    if (!passed) c.fail(c.key_path("passed"), "missing (true or false)");
-    int v = vehicle_index(c, "vehicle", vehicles);
-    if (v < 0) v = vehicle_default;
-    json value = nullptr;
-    if (c.has("value")) {
-      value = c.value.at("value").is_string() ? json(*c.string("value")) : json(*c.number("value"));
-    }
-    const auto limit = c.number("limit");
-    const std::string unit = c.string("unit").value_or("");
-    const std::string comparison = c.string("comparison").value_or(limit ? "<=" : "");
-    out.push_back(criterion(*name, v >= 0 ? json(v) : json(nullptr), value,
-                            limit ? json(*limit) : json(nullptr), comparison, unit, *passed));
-    if (const auto series = c.string("series"); series && limit) {
-      // Angles are plotted in degrees; criteria state them in radians.
-      const double scale = *series == "attitude_error" || *series == "tilt" ? kDeg : 1.0;
-      series_limits[{v, *series}].push_back(hline(*limit * scale, *name + " limit"));
-    }
-  }
-  return out;
-}
-
-// ---- world -------------------------------------------------------------------------------
-
-json read_world_json(const JsonAt& w) {
-  if (!w.value.is_object()) w.fail("", "expected an object (bounds, boxes, polytopes, windows)");
-  json out = json::object();
-  if (w.has("bounds")) {
-    const JsonAt b = w.at("bounds");
-    const auto lo = b.vector3("min"), hi = b.vector3("max");
-    if (!lo || !hi) b.fail(b.path, "needs min and max");
-    for (int i = 0; i < 3; ++i) {
-      if (!((*lo)[i] < (*hi)[i])) b.fail(b.key_path("max"), "must exceed min on every axis");
-    }
-    out["bounds"] = {{"min", *lo}, {"max", *hi}};
-  }
-  json boxes = json::array();
-  for (const JsonAt& b : w.objects("boxes")) {
-    const auto lo = b.vector3("min"), hi = b.vector3("max");
-    if (!lo || !hi) b.fail(b.path, "needs min and max");
-    for (int i = 0; i < 3; ++i) {
-      if (!((*lo)[i] < (*hi)[i])) b.fail(b.key_path("max"), "must exceed min on every axis");
-    }
-    boxes.push_back({{"min", *lo}, {"max", *hi}, {"name", b.string("name").value_or("")}});
-  }
-  json polytopes = json::array();
-  for (const JsonAt& p : w.objects("polytopes")) {
-    const auto d = p.numbers("offsets");
-    if (!p.has("normals") || !p.value.at("normals").is_array() || !d) {
-      p.fail(p.path, "needs normals [[nx, ny, nz], ...] and offsets [d, ...] (n . x <= d)");
-    }
-    const JsonAt normals = p.at("normals");
-    if (normals.value.size() != d->size() || d->size() < 4) {
-      p.fail(p.key_path("offsets"), "needs one offset per normal and at least 4 half-spaces");
-    }
-    json n = json::array();
-    for (std::size_t i = 0; i < d->size(); ++i) {
-      const JsonAt ni = normals.at(i);
-      if (!ni.value.is_array() || ni.value.size() != 3) ni.fail(ni.path, "expected [nx, ny, nz]");
-      std::vector<double> v;
-      for (const auto& x : ni.value) {
-        if (!x.is_number() || !std::isfinite(x.get<double>())) ni.fail(ni.path, "expected numbers");
-        v.push_back(x.get<double>());
-      }
-      if (!(std::hypot(v[0], v[1], v[2]) > 0.0)) ni.fail(ni.path, "must not be zero");
-      n.push_back(v);
-    }
-    polytopes.push_back({{"normals", n}, {"offsets", *d}, {"name", p.string("name").value_or("")}});
-  }
-  json windows = json::array();
-  for (const JsonAt& win : w.objects("windows")) {
-    const auto c = win.vector3("center"), n = win.vector3("normal"), l = win.vector3("long_axis");
-    if (!c || !n || !l) win.fail(win.path, "needs center, normal and long_axis");
-    const Eigen::Vector3d nn((*n)[0], (*n)[1], (*n)[2]), ll((*l)[0], (*l)[1], (*l)[2]);
-    if (!(nn.norm() > 0.0)) win.fail(win.key_path("normal"), "must not be zero");
-    if (!(nn.normalized().cross(ll).norm() > 1e-6 * ll.norm()) || !(ll.norm() > 0.0)) {
-      win.fail(win.key_path("long_axis"), "must not be zero or parallel to the normal");
-    }
-    json out_w = {{"center", *c}, {"normal", *n}, {"long_axis", *l},
-                  {"name", win.string("name").value_or("")}};
-    const std::pair<const char*, double> sizes[] = {
-        {"long_side", 0.0}, {"short_side", 0.0}, {"thickness", 0.02}, {"frame_width", 0.04}};
-    for (const auto& [key, fallback] : sizes) {
-      const auto v = win.number(key);
-      if (!v && fallback == 0.0) win.fail(win.key_path(key), "missing (m)");
-      if (v && !(*v > 0.0)) win.fail(win.key_path(key), "must be positive (m)");
-      out_w[key] = v.value_or(fallback);
-    }
-    if (*win.number("short_side") > *win.number("long_side")) {
-      win.fail(win.key_path("short_side"), "must not exceed long_side");
-    }
-    windows.push_back(out_w);
-  }
-  out["boxes"] = boxes;
-  out["polytopes"] = polytopes;
-  out["windows"] = windows;
-  return out;
-}
-
 // ---- the builder -------------------------------------------------------------------------
 
 class Builder {
@@ -445,6 +256,11 @@ class Builder {
   std::map<std::pair<int, std::string>, json> series_limits_;
 
   JsonAt summary() const { return {summary_, "", summary_file_}; }
+  std::vector<std::string> names() const {
+    std::vector<std::string> n;
+    for (const auto& v : vehicles_) n.push_back(v.name);
+    return n;
+  }
   bool exists(const std::string& name) const { return fs::is_regular_file(dir_ / name); }
   ReportKind infer_kind() const;
   void read_summary();
@@ -517,7 +333,7 @@ void Builder::read_events(double t_end) {
     if (!start) p.fail(p.key_path("start"), "missing (s)");
     const double e = end.value_or(t_end);
     if (!(e >= *start)) p.fail(p.key_path("end"), "must not be before start");
-    phases.push_back({{"vehicle", vehicle_index(p, "vehicle", vehicles_)},
+    phases.push_back({{"vehicle", vehicle_index(p, "vehicle", names())},
                       {"name", *name},
                       {"start", *start},
                       {"end", e}});
@@ -541,11 +357,12 @@ void Builder::read_events(double t_end) {
         } else {
           const json wrapper = {{"vehicle", e}};
           index = vehicle_index(JsonAt{wrapper, v.path + "[" + std::to_string(i) + "]", v.file},
-                                "vehicle", vehicles_);
+                                "vehicle", names());
         }
         who.push_back(index);
-        label += (label.empty() ? "" : " / ") +
-                 (index < 0 ? std::string("ground") : vehicles_[static_cast<std::size_t>(index)].name);
+        label +=
+            (label.empty() ? "" : " / ") +
+            (index < 0 ? std::string("ground") : vehicles_[static_cast<std::size_t>(index)].name);
       }
     }
     json item = {{"time", *time}, {"vehicles", who}, {"label", label}};
@@ -570,24 +387,9 @@ void Builder::knots_from_trajectory(const fs::path& path) {
   out_["waypoints"] = knots;
 }
 
-// The criteria a summary states by its keys (fly, plan): feasibility and divergence.
-void standard_criteria(const JsonAt& s, json& criteria) {
-  if (const auto feasible = s.boolean("feasible")) {
-    const std::string vehicle = s.string("vehicle").value_or("vehicle");
-    criteria.push_back(criterion("within the " + vehicle + "'s limits (flatness map)", nullptr,
-                                 s.string("feasibility").value_or(*feasible ? "yes" : "no"), nullptr,
-                                 "", "", *feasible));
-  }
-  if (const auto diverged = s.boolean("diverged")) {
-    criteria.push_back(criterion("did not diverge", nullptr,
-                                 *diverged ? s.string("message").value_or("diverged") : "no",
-                                 nullptr, "", "", !*diverged));
-  }
-}
-
 struct VehicleLimits {
-  double speed_min = 0.0, speed_max = kUnlimited * 10;  // rotor speeds, rad/s
-  double force_min = 0.0, force_max = kUnlimited * 10;  // per rotor, N
+  double speed_min = 0.0, speed_max = kUnlimited * 10;                 // rotor speeds, rad/s
+  double force_min = 0.0, force_max = kUnlimited * 10;                 // per rotor, N
   double thrust_min = 0.0, thrust_max = kUnlimited * 10, hover = 0.0;  // N
   double body_rate = kUnlimited * 10, tilt = kUnlimited * 10, speed = kUnlimited * 10;
   bool known = false;
@@ -611,10 +413,13 @@ VehicleLimits limits_of(const std::optional<model::Vehicle>& v) {
   return l;
 }
 
-bool limited(double v) { return v < kUnlimited; }
+bool limited(double v) {
+  return v < kUnlimited;
+}
 
 json reached(int vehicle, const std::string& label, double value, double limit,
-             const std::string& unit, bool at_or_above, const std::string& note, double scale = 1.0) {
+             const std::string& unit, bool at_or_above, const std::string& note,
+             double scale = 1.0) {
   const bool has_limit = limited(std::abs(limit));
   const bool hit = has_limit && (at_or_above ? value >= limit * (1.0 - 1e-9) - 1e-12
                                              : value <= limit * (1.0 + 1e-9) + 1e-12);
@@ -637,7 +442,8 @@ std::string percent(std::size_t count, std::size_t total) {
 json replay_frames(const ReportTable& log, int t, int p, int q, const std::vector<int>& rotors,
                    std::size_t max_frames) {
   const std::size_t n = log.rows();
-  const std::size_t stride = std::max<std::size_t>(1, (n + max_frames - 1) / std::max<std::size_t>(max_frames, 1));
+  const std::size_t stride =
+      std::max<std::size_t>(1, (n + max_frames - 1) / std::max<std::size_t>(max_frames, 1));
   std::vector<std::size_t> idx;
   for (std::size_t k = 0; k < n; k += stride) idx.push_back(k);
   if (!idx.empty() && idx.back() != n - 1) idx.push_back(n - 1);
@@ -650,7 +456,10 @@ json replay_frames(const ReportTable& log, int t, int p, int q, const std::vecto
     }
     for (const int r : rotors) speeds.push_back(rounded(column(log, r)[k], 4));
   }
-  return {{"t", times}, {"position", pos}, {"quaternion", quat}, {"rotor_speed", speeds},
+  return {{"t", times},
+          {"position", pos},
+          {"quaternion", quat},
+          {"rotor_speed", speeds},
           {"rotors", rotors.size()}};
 }
 
@@ -675,10 +484,11 @@ json path_json(const ReportTable& log, int t, int p, std::size_t buckets) {
 json overview_ref(const char* plot_kind, const std::string& plot_id, int trace,
                   const std::string& name, int vehicle) {
   return {{"plot", plot_kind},
-          {"trace", {{"ref", {{"plot", plot_id}, {"trace", trace}}},
-                     {"name", name},
-                     {"color", "v" + std::to_string(vehicle)},
-                     {"dash", "solid"}}}};
+          {"trace",
+           {{"ref", {{"plot", plot_id}, {"trace", trace}}},
+            {"name", name},
+            {"color", "v" + std::to_string(vehicle)},
+            {"dash", "solid"}}}};
 }
 
 int quaternion_columns(const ReportTable& log) {
@@ -693,7 +503,8 @@ json Builder::vehicle_from_log(int index, const ReportTable& log, json& overview
   const int t = log.find("t");
   if (t != 0) throw InputError("t", "the first column must be t (s)", log.source, 1);
   const int p = triple(log, "x", "y", "z");
-  if (p < 0) throw InputError("x", "columns x, y, z (m) are required, in that order", log.source, 1);
+  if (p < 0)
+    throw InputError("x", "columns x, y, z (m) are required, in that order", log.source, 1);
   const std::vector<double>& time = column(log, t);
   for (std::size_t k = 1; k < time.size(); ++k) {
     if (!(time[k] >= time[k - 1])) {
@@ -735,7 +546,8 @@ json Builder::vehicle_from_log(int index, const ReportTable& log, json& overview
   {
     json tr = json::array();
     const char* axes[] = {"x", "y", "z"};
-    for (int i = 0; i < 3; ++i) tr.push_back(plots_.trace(axes[i], time, column(log, p + i), "c" + std::to_string(i)));
+    for (int i = 0; i < 3; ++i)
+      tr.push_back(plots_.trace(axes[i], time, column(log, p + i), "c" + std::to_string(i)));
     if (const int r = triple(log, "x_ref", "y_ref", "z_ref"); r >= 0) {
       for (int i = 0; i < 3; ++i) {
         tr.push_back(plots_.trace(std::string(axes[i]) + " reference", time, column(log, r + i),
@@ -743,12 +555,16 @@ json Builder::vehicle_from_log(int index, const ReportTable& log, json& overview
       }
       plotted.insert(plotted.end(), {"x_ref", "y_ref", "z_ref"});
     }
-    plots.push_back(plot(vtag + "-position", "Position (flown, and reference dashed)", "position (m)", tr, limits_for("position")));
+    plots.push_back(plot(vtag + "-position", "Position (flown, and reference dashed)",
+                         "position (m)", tr, limits_for("position")));
   }
   if (const int e = log.find("position_error"); e >= 0) {
-    json tr = json::array({plots_.trace("|p - p_ref|", time, column(log, e), "v" + std::to_string(index))});
-    overview.push_back(overview_ref("position_error", vtag + "-position-error", 0, info.name, index));
-    plots.push_back(plot(vtag + "-position-error", "Position error", "position error (m)", tr, limits_for("position_error")));
+    json tr = json::array(
+        {plots_.trace("|p - p_ref|", time, column(log, e), "v" + std::to_string(index))});
+    overview.push_back(
+        overview_ref("position_error", vtag + "-position-error", 0, info.name, index));
+    plots.push_back(plot(vtag + "-position-error", "Position error", "position error (m)", tr,
+                         limits_for("position_error")));
     plotted.push_back("position_error");
   }
   std::optional<Attitudes> att;
@@ -760,12 +576,16 @@ json Builder::vehicle_from_log(int index, const ReportTable& log, json& overview
                            plots_.trace("tilt", time, att->tilt, "c3", kDeg, "dot")});
     json h = limits_for("tilt");
     if (limited(lim.tilt)) h.push_back(hline(lim.tilt * kDeg, "max tilt"));
-    plots.push_back(plot(vtag + "-attitude", "Attitude: Z-X-Y angles and tilt, from the log's quaternion", "angle (deg)", tr, h));
+    plots.push_back(plot(vtag + "-attitude",
+                         "Attitude: Z-X-Y angles and tilt, from the log's quaternion",
+                         "angle (deg)", tr, h));
     overview.push_back(overview_ref("tilt", vtag + "-attitude", 3, info.name, index));
   }
   if (const int e = log.find("attitude_error"); e >= 0) {
-    json tr = json::array({plots_.trace("attitude error", time, column(log, e), "v" + std::to_string(index), kDeg)});
-    plots.push_back(plot(vtag + "-attitude-error", "Attitude error (angle of R_des^T R)", "attitude error (deg)", tr, limits_for("attitude_error")));
+    json tr = json::array(
+        {plots_.trace("attitude error", time, column(log, e), "v" + std::to_string(index), kDeg)});
+    plots.push_back(plot(vtag + "-attitude-error", "Attitude error (angle of R_des^T R)",
+                         "attitude error (deg)", tr, limits_for("attitude_error")));
     plotted.push_back("attitude_error");
   }
   std::vector<double> rate_norm;
@@ -777,18 +597,21 @@ json Builder::vehicle_from_log(int index, const ReportTable& log, json& overview
                            plots_.trace("|w|", time, rate_norm, "c3", 1.0, "dot")});
     json h = limits_for("body_rate");
     if (limited(lim.body_rate)) h.push_back(hline(lim.body_rate, "max |w|"));
-    plots.push_back(plot(vtag + "-body-rates", "Body rates (body frame)", "body rate (rad/s)", tr, h));
+    plots.push_back(
+        plot(vtag + "-body-rates", "Body rates (body frame)", "body rate (rad/s)", tr, h));
     plotted.insert(plotted.end(), {"wx", "wy", "wz"});
   }
   if (const int u = log.find("thrust"); u >= 0) {
-    json tr = json::array({plots_.trace("thrust u1", time, column(log, u), "v" + std::to_string(index))});
+    json tr =
+        json::array({plots_.trace("thrust u1", time, column(log, u), "v" + std::to_string(index))});
     json h = limits_for("thrust");
     if (lim.known) {
       h.push_back(hline(lim.thrust_max, "max thrust"));
       if (lim.thrust_min > 0.0) h.push_back(hline(lim.thrust_min, "min thrust"));
       h.push_back(hline(lim.hover, "hover (m g)", "guide", "dot"));
     }
-    plots.push_back(plot(vtag + "-thrust", "Collective thrust (from the rotors' actual speeds)", "thrust (N)", tr, h));
+    plots.push_back(plot(vtag + "-thrust", "Collective thrust (from the rotors' actual speeds)",
+                         "thrust (N)", tr, h));
     plotted.push_back("thrust");
   }
   if (!rotors.empty()) {
@@ -809,7 +632,8 @@ json Builder::vehicle_from_log(int index, const ReportTable& log, json& overview
       h.push_back(hline(lim.speed_max, "max rotor speed"));
       if (lim.speed_min > 0.0) h.push_back(hline(lim.speed_min, "min rotor speed"));
     }
-    plots.push_back(plot(vtag + "-rotors", "Rotor speeds: actual (solid) and commanded (dashed)", "rotor speed (rad/s)", tr, h));
+    plots.push_back(plot(vtag + "-rotors", "Rotor speeds: actual (solid) and commanded (dashed)",
+                         "rotor speed (rad/s)", tr, h));
   }
   {
     json tr = json::array();
@@ -822,7 +646,9 @@ json Builder::vehicle_from_log(int index, const ReportTable& log, json& overview
       }
     }
     if (!tr.empty()) {
-      plots.push_back(plot(vtag + "-margins", "Basin-guarantee margins (positive: inside the guaranteed basin)", "margin", tr, json::array({hline(0.0, "guarantee boundary", "limit", "solid")})));
+      plots.push_back(
+          plot(vtag + "-margins", "Basin-guarantee margins (positive: inside the guaranteed basin)",
+               "margin", tr, json::array({hline(0.0, "guarantee boundary", "limit", "solid")})));
     }
   }
   std::vector<double> speed;
@@ -838,14 +664,19 @@ json Builder::vehicle_from_log(int index, const ReportTable& log, json& overview
   for (const char* skip : {"mx", "my", "mz", "yaw_ref"}) plotted.push_back(skip);
   std::string unplotted;
   for (const auto& n : log.names) {
-    if (std::find(plotted.begin(), plotted.end(), n) == plotted.end()) unplotted += (unplotted.empty() ? "" : ", ") + n;
+    if (std::find(plotted.begin(), plotted.end(), n) == plotted.end())
+      unplotted += (unplotted.empty() ? "" : ", ") + n;
   }
-  if (!unplotted.empty()) notes_.push_back(fs::path(log.source).filename().string() + ": columns not plotted: " + unplotted);
+  if (!unplotted.empty())
+    notes_.push_back(fs::path(log.source).filename().string() +
+                     ": columns not plotted: " + unplotted);
   groups_.push_back({{"id", vtag}, {"title", info.name}, {"vehicle", index}, {"plots", plots}});
 
   // Limits reached, over the whole log.
   const std::size_t n = log.rows();
-  const auto max_of = [](const std::vector<double>& a) { return *std::max_element(a.begin(), a.end()); };
+  const auto max_of = [](const std::vector<double>& a) {
+    return *std::max_element(a.begin(), a.end());
+  };
   if (!rotors.empty()) {
     double top = 0.0, top_cmd = 0.0, bottom_cmd = 1e300;
     std::size_t at_max = 0, cmd_max = 0, cmd_min = 0;
@@ -864,23 +695,33 @@ json Builder::vehicle_from_log(int index, const ReportTable& log, json& overview
       }
       at_max += a, cmd_max += cm, cmd_min += cn;
     }
-    limits_reached_.push_back(reached(index, "rotor speed, actual (max)", top, lim.known ? lim.speed_max : 1e300, "rad/s", true, percent(at_max, n)));
+    limits_reached_.push_back(reached(index, "rotor speed, actual (max)", top,
+                                      lim.known ? lim.speed_max : 1e300, "rad/s", true,
+                                      percent(at_max, n)));
     if (commands[0] >= 0) {
-      limits_reached_.push_back(reached(index, "rotor speed, commanded (max)", top_cmd, lim.known ? lim.speed_max : 1e300, "rad/s", true, percent(cmd_max, n)));
-      limits_reached_.push_back(reached(index, "rotor speed, commanded (min)", bottom_cmd, lim.known ? lim.speed_min : -1e300, "rad/s", false, percent(cmd_min, n)));
+      limits_reached_.push_back(reached(index, "rotor speed, commanded (max)", top_cmd,
+                                        lim.known ? lim.speed_max : 1e300, "rad/s", true,
+                                        percent(cmd_max, n)));
+      limits_reached_.push_back(reached(index, "rotor speed, commanded (min)", bottom_cmd,
+                                        lim.known ? lim.speed_min : -1e300, "rad/s", false,
+                                        percent(cmd_min, n)));
     }
   }
   if (const int u = log.find("thrust"); u >= 0) {
-    limits_reached_.push_back(reached(index, "thrust (max)", max_of(column(log, u)), lim.known ? lim.thrust_max : 1e300, "N", true, ""));
+    limits_reached_.push_back(reached(index, "thrust (max)", max_of(column(log, u)),
+                                      lim.known ? lim.thrust_max : 1e300, "N", true, ""));
   }
   if (!rate_norm.empty()) {
-    limits_reached_.push_back(reached(index, "body rate |w| (max)", max_of(rate_norm), lim.body_rate, "rad/s", true, ""));
+    limits_reached_.push_back(
+        reached(index, "body rate |w| (max)", max_of(rate_norm), lim.body_rate, "rad/s", true, ""));
   }
   if (att) {
-    limits_reached_.push_back(reached(index, "tilt, from the quaternion (max)", max_of(att->tilt), lim.tilt, "deg", true, "", kDeg));
+    limits_reached_.push_back(reached(index, "tilt, from the quaternion (max)", max_of(att->tilt),
+                                      lim.tilt, "deg", true, "", kDeg));
   }
   if (!speed.empty()) {
-    limits_reached_.push_back(reached(index, "speed |v| (max)", max_of(speed), lim.speed, "m/s", true, ""));
+    limits_reached_.push_back(
+        reached(index, "speed |v| (max)", max_of(speed), lim.speed, "m/s", true, ""));
   }
   return v;
 }
@@ -896,7 +737,8 @@ void Builder::fly_or_run(ReportKind kind) {
       const std::string preset = v.string("preset").value_or(v.string("vehicle").value_or(""));
       info.model = preset_or_note(preset, v.number("scale").value_or(1.0), notes_);
       const auto log = v.string("log");
-      if (!log) v.fail(v.key_path("log"), "missing (the vehicle's CSV log, relative to the run folder)");
+      if (!log)
+        v.fail(v.key_path("log"), "missing (the vehicle's CSV log, relative to the run folder)");
       log_files.push_back(*log);
       vehicles_.push_back(info);
     }
@@ -904,27 +746,32 @@ void Builder::fly_or_run(ReportKind kind) {
     std::vector<std::string> found;
     for (const auto& e : fs::directory_iterator(dir_)) {
       const std::string n = e.path().filename().string();
-      if (e.is_regular_file() && n.rfind("log", 0) == 0 && e.path().extension() == ".csv") found.push_back(n);
+      if (e.is_regular_file() && n.rfind("log", 0) == 0 && e.path().extension() == ".csv")
+        found.push_back(n);
     }
     std::sort(found.begin(), found.end());
-    if (found.empty()) throw InputError("dir", "no log.csv (nor log*.csv) to report", dir_.string());
-    if (kind == ReportKind::kFly && std::find(found.begin(), found.end(), "log.csv") != found.end()) found = {"log.csv"};
+    if (found.empty())
+      throw InputError("dir", "no log.csv (nor log*.csv) to report", dir_.string());
+    if (kind == ReportKind::kFly && std::find(found.begin(), found.end(), "log.csv") != found.end())
+      found = {"log.csv"};
     for (const auto& f : found) {
       VehicleInfo info;
-      info.name = found.size() == 1 ? s.string("vehicle").value_or("vehicle") : fs::path(f).stem().string();
-      info.model = preset_or_note(s.string("vehicle").value_or(""), s.number("scale").value_or(1.0), notes_);
+      info.name =
+          found.size() == 1 ? s.string("vehicle").value_or("vehicle") : fs::path(f).stem().string();
+      info.model =
+          preset_or_note(s.string("vehicle").value_or(""), s.number("scale").value_or(1.0), notes_);
       log_files.push_back(f);
       vehicles_.push_back(info);
     }
   }
-  criteria_ = read_criteria(s, vehicles_, -1, series_limits_);
+  criteria_ = read_criteria(s, names(), -1, series_limits_);
   standard_criteria(s, criteria_);
   add_metrics(summary_, nullptr, metrics_, {"version", "seed"});
   for (std::size_t i = 0; i < vehicles_.size(); ++i) {
     if (s.has("vehicles")) {
       const JsonAt v = s.at("vehicles").at(i);
       if (v.has("metrics")) add_metrics(v.value.at("metrics"), static_cast<int>(i), metrics_);
-      const json c = read_criteria(v, vehicles_, static_cast<int>(i), series_limits_);
+      const json c = read_criteria(v, names(), static_cast<int>(i), series_limits_);
       criteria_.insert(criteria_.end(), c.begin(), c.end());
     }
   }
@@ -944,24 +791,34 @@ void Builder::fly_or_run(ReportKind kind) {
     }
   }
   if (vehicles_.size() > 1) {
-    struct Overview { const char* key; const char* title; const char* y; };
-    const Overview kinds[] = {{"position_error", "Position error, every vehicle", "position error (m)"},
-                              {"tilt", "Tilt, every vehicle (from the quaternion)", "tilt (deg)"},
-                              {"speed", "Speed, every vehicle", "speed (m/s)"}};
+    struct Overview {
+      const char* key;
+      const char* title;
+      const char* y;
+    };
+    const Overview kinds[] = {
+        {"position_error", "Position error, every vehicle", "position error (m)"},
+        {"tilt", "Tilt, every vehicle (from the quaternion)", "tilt (deg)"},
+        {"speed", "Speed, every vehicle", "speed (m/s)"}};
     json plots = json::array();
     for (const auto& k : kinds) {
       json tr = json::array(), h = json::array();
-      for (const auto& o : overview) if (o["plot"] == k.key) tr.push_back(o["trace"]);
+      for (const auto& o : overview)
+        if (o["plot"] == k.key) tr.push_back(o["trace"]);
       // The vehicles' criteria on this series, each limit once.
       for (const auto& [key, lines] : series_limits_) {
         if (key.second != k.key) continue;
         for (const auto& l : lines) {
-          if (std::none_of(h.begin(), h.end(), [&](const json& e) { return e["y"] == l["y"]; })) h.push_back(l);
+          if (std::none_of(h.begin(), h.end(), [&](const json& e) { return e["y"] == l["y"]; }))
+            h.push_back(l);
         }
       }
       if (!tr.empty()) plots.push_back(plot(std::string("all-") + k.key, k.title, k.y, tr, h));
     }
-    if (!plots.empty()) groups_.insert(groups_.begin(), json{{"id", "all"}, {"title", "All vehicles"}, {"vehicle", nullptr}, {"plots", plots}});
+    if (!plots.empty())
+      groups_.insert(
+          groups_.begin(),
+          json{{"id", "all"}, {"title", "All vehicles"}, {"vehicle", nullptr}, {"plots", plots}});
   }
   out_["vehicles"] = vehicles;
   out_["time_range"] = {t0 < 1e300 ? t0 : 0.0, t1 > -1e300 ? t1 : 0.0};
@@ -986,8 +843,10 @@ int required_column(const ReportTable& t, const char* name) {
 
 void Builder::plan() {
   if (!options_.flat_samples) {
-    throw InputError("dir", "a plan report needs the trajectory sampled through the flatness map "
-                            "(flatflight plan and flatflight report provide it)", dir_.string());
+    throw InputError("dir",
+                     "a plan report needs the trajectory sampled through the flatness map "
+                     "(flatflight plan and flatflight report provide it)",
+                     dir_.string());
   }
   const ReportTable& f = *options_.flat_samples;
   const JsonAt s = summary();
@@ -995,7 +854,7 @@ void Builder::plan() {
   info.name = s.string("vehicle").value_or("crazyflie");
   info.model = preset_or_note(info.name, s.number("scale").value_or(1.0), notes_);
   vehicles_.push_back(info);
-  criteria_ = read_criteria(s, vehicles_, 0, series_limits_);
+  criteria_ = read_criteria(s, names(), 0, series_limits_);
   standard_criteria(s, criteria_);
   add_metrics(summary_, nullptr, metrics_, {"version"});
 
@@ -1015,11 +874,19 @@ void Builder::plan() {
   const VehicleLimits lim = limits_of(info.model);
 
   json plots = json::array();
-  struct Derivative { const char* x; const char* y; const char* z; const char* id; const char* title; const char* unit; };
-  const Derivative ds[] = {{"vx", "vy", "vz", "speed", "Speed |v|", "speed (m/s)"},
-                           {"ax", "ay", "az", "acceleration", "Acceleration |a|", "acceleration (m/s^2)"},
-                           {"jx", "jy", "jz", "jerk", "Jerk |j|", "jerk (m/s^3)"},
-                           {"sx", "sy", "sz", "snap", "Snap |s|", "snap (m/s^4)"}};
+  struct Derivative {
+    const char* x;
+    const char* y;
+    const char* z;
+    const char* id;
+    const char* title;
+    const char* unit;
+  };
+  const Derivative ds[] = {
+      {"vx", "vy", "vz", "speed", "Speed |v|", "speed (m/s)"},
+      {"ax", "ay", "az", "acceleration", "Acceleration |a|", "acceleration (m/s^2)"},
+      {"jx", "jy", "jz", "jerk", "Jerk |j|", "jerk (m/s^3)"},
+      {"sx", "sy", "sz", "snap", "Snap |s|", "snap (m/s^4)"}};
   std::vector<double> speed;
   for (const auto& d : ds) {
     const int c = triple(f, d.x, d.y, d.z);
@@ -1051,14 +918,18 @@ void Builder::plan() {
     }
     plots.push_back(plot("plan-thrust", "Thrust u1 from the flatness map", "thrust (N)",
                          json::array({plots_.trace("u1", time, column(f, u), "v0")}), h));
-    limits_reached_.push_back(reached(0, "thrust (max)", *std::max_element(column(f, u).begin(), column(f, u).end()), lim.known ? lim.thrust_max : 1e300, "N", true, ""));
+    limits_reached_.push_back(reached(0, "thrust (max)",
+                                      *std::max_element(column(f, u).begin(), column(f, u).end()),
+                                      lim.known ? lim.thrust_max : 1e300, "N", true, ""));
   }
   if (!forces.empty()) {
     json tr = json::array();
     double top = -1e300, bottom = 1e300;
     for (std::size_t i = 0; i < forces.size(); ++i) {
-      tr.push_back(plots_.trace("f" + std::to_string(i + 1), time, column(f, forces[i]), "c" + std::to_string(i)));
-      const auto [lo, hi] = std::minmax_element(column(f, forces[i]).begin(), column(f, forces[i]).end());
+      tr.push_back(plots_.trace("f" + std::to_string(i + 1), time, column(f, forces[i]),
+                                "c" + std::to_string(i)));
+      const auto [lo, hi] =
+          std::minmax_element(column(f, forces[i]).begin(), column(f, forces[i]).end());
       top = std::max(top, *hi), bottom = std::min(bottom, *lo);
     }
     json h = json::array();
@@ -1066,9 +937,13 @@ void Builder::plan() {
       h.push_back(hline(lim.force_max, "max rotor force"));
       h.push_back(hline(lim.force_min, "min rotor force"));
     }
-    plots.push_back(plot("plan-rotor-forces", "Rotor forces from the flatness map (exact inverse allocation)", "rotor force (N)", tr, h));
-    limits_reached_.push_back(reached(0, "rotor force (max)", top, lim.known ? lim.force_max : 1e300, "N", true, ""));
-    limits_reached_.push_back(reached(0, "rotor force (min)", bottom, lim.known ? lim.force_min : -1e300, "N", false, ""));
+    plots.push_back(plot("plan-rotor-forces",
+                         "Rotor forces from the flatness map (exact inverse allocation)",
+                         "rotor force (N)", tr, h));
+    limits_reached_.push_back(
+        reached(0, "rotor force (max)", top, lim.known ? lim.force_max : 1e300, "N", true, ""));
+    limits_reached_.push_back(reached(0, "rotor force (min)", bottom,
+                                      lim.known ? lim.force_min : -1e300, "N", false, ""));
   }
   if (const int w = triple(f, "wx", "wy", "wz"); w >= 0) {
     const std::vector<double> n = norm3(f, w, w + 1, w + 2);
@@ -1078,8 +953,11 @@ void Builder::plan() {
                            plots_.trace("|w|", time, n, "c3", 1.0, "dot")});
     json h = json::array();
     if (limited(lim.body_rate)) h.push_back(hline(lim.body_rate, "max |w|"));
-    plots.push_back(plot("plan-body-rates", "Body rates from the flatness map", "body rate (rad/s)", tr, h));
-    limits_reached_.push_back(reached(0, "body rate |w| (max)", *std::max_element(n.begin(), n.end()), lim.body_rate, "rad/s", true, ""));
+    plots.push_back(
+        plot("plan-body-rates", "Body rates from the flatness map", "body rate (rad/s)", tr, h));
+    limits_reached_.push_back(reached(0, "body rate |w| (max)",
+                                      *std::max_element(n.begin(), n.end()), lim.body_rate, "rad/s",
+                                      true, ""));
   }
   if (q >= 0) {
     const Attitudes a = attitudes(f, q);
@@ -1089,13 +967,19 @@ void Builder::plan() {
                            plots_.trace("tilt", time, a.tilt, "c3", kDeg, "dot")});
     json h = json::array();
     if (limited(lim.tilt)) h.push_back(hline(lim.tilt * kDeg, "max tilt"));
-    plots.push_back(plot("plan-attitude", "Attitude from the flatness map: Z-X-Y angles and tilt", "angle (deg)", tr, h));
-    limits_reached_.push_back(reached(0, "tilt (max)", *std::max_element(a.tilt.begin(), a.tilt.end()), lim.tilt, "deg", true, "", kDeg));
+    plots.push_back(plot("plan-attitude", "Attitude from the flatness map: Z-X-Y angles and tilt",
+                         "angle (deg)", tr, h));
+    limits_reached_.push_back(reached(0, "tilt (max)",
+                                      *std::max_element(a.tilt.begin(), a.tilt.end()), lim.tilt,
+                                      "deg", true, "", kDeg));
   }
   if (!speed.empty()) {
-    limits_reached_.push_back(reached(0, "speed |v| (max)", *std::max_element(speed.begin(), speed.end()), lim.speed, "m/s", true, ""));
+    limits_reached_.push_back(reached(0, "speed |v| (max)",
+                                      *std::max_element(speed.begin(), speed.end()), lim.speed,
+                                      "m/s", true, ""));
   }
-  groups_.push_back({{"id", "plan"}, {"title", "Along the trajectory"}, {"vehicle", nullptr}, {"plots", plots}});
+  groups_.push_back(
+      {{"id", "plan"}, {"title", "Along the trajectory"}, {"vehicle", nullptr}, {"plots", plots}});
   read_events(time.empty() ? 0.0 : time.back());
   if (const auto traj = s.string("trajectory"); traj && !traj->empty() && exists(*traj)) {
     knots_from_trajectory(dir_ / *traj);
@@ -1105,15 +989,21 @@ void Builder::plan() {
 json bins_trace(const JsonAt& s, const char* key, double scale, const std::string& color) {
   json x = json::array(), y = json::array(), width = json::array(), text = json::array();
   for (const JsonAt& b : s.objects(key)) {
-    const auto lo = b.number("lower"), hi = b.number("upper"), n = b.number("trials"), c = b.number("converged");
+    const auto lo = b.number("lower"), hi = b.number("upper"), n = b.number("trials"),
+               c = b.number("converged");
     if (!lo || !hi || !n || !c) b.fail(b.path, "needs lower, upper, trials and converged");
     x.push_back(rounded(0.5 * (*lo + *hi) * scale, 7));
     width.push_back(rounded((*hi - *lo) * scale, 7));
     y.push_back(*n > 0 ? *c / *n : 0.0);
     text.push_back(g(*c) + " of " + g(*n) + " converged");
   }
-  return {{"name", "converged fraction"}, {"mode", "bar"}, {"x", x}, {"y", y}, {"width", width},
-          {"text", text}, {"color", color}};
+  return {{"name", "converged fraction"},
+          {"mode", "bar"},
+          {"x", x},
+          {"y", y},
+          {"width", width},
+          {"text", text},
+          {"color", color}};
 }
 
 void Builder::basin() {
@@ -1122,8 +1012,10 @@ void Builder::basin() {
             converged = required_column(trials, "converged");
   const int guaranteed = trials.find("guaranteed");
   const JsonAt s = summary();
-  add_metrics(summary_, nullptr, metrics_, {"seed", "scale", "tip_to_tip", "inequality_lambda_min", "inequality_k_R", "lambda_min_J"});
-  criteria_ = read_criteria(s, vehicles_, -1, series_limits_);
+  add_metrics(
+      summary_, nullptr, metrics_,
+      {"seed", "scale", "tip_to_tip", "inequality_lambda_min", "inequality_k_R", "lambda_min_J"});
+  criteria_ = read_criteria(s, names(), -1, series_limits_);
   out_["vehicles"] = json::array();
   out_["time_range"] = {0.0, 0.0};
 
@@ -1155,16 +1047,26 @@ void Builder::basin() {
   const auto thin = [&](const std::vector<std::size_t>& idx) {
     if (idx.size() <= options_.max_scatter) return idx;
     std::vector<std::size_t> out;
-    for (std::size_t i = 0; i < options_.max_scatter; ++i) out.push_back(idx[i * idx.size() / options_.max_scatter]);
+    for (std::size_t i = 0; i < options_.max_scatter; ++i)
+      out.push_back(idx[i * idx.size() / options_.max_scatter]);
     return out;
   };
-  const auto markers = [&](const std::string& name, const std::vector<std::size_t>& idx, const std::string& color, const std::string& symbol, int size) {
+  const auto markers = [&](const std::string& name, const std::vector<std::size_t>& idx,
+                           const std::string& color, const std::string& symbol, int size) {
     const auto shown = thin(idx);
-    std::string label = name + " (" + std::to_string(idx.size()) + (shown.size() < idx.size() ? ", " + std::to_string(shown.size()) + " shown" : "") + ")";
-    return json{{"name", label}, {"mode", "markers"}, {"x", rounded_array(column(trials, angle), shown, 6, kDeg)},
-                {"y", rounded_array(column(trials, omega), shown, 6)}, {"color", color}, {"symbol", symbol}, {"size", size}};
+    std::string label =
+        name + " (" + std::to_string(idx.size()) +
+        (shown.size() < idx.size() ? ", " + std::to_string(shown.size()) + " shown" : "") + ")";
+    return json{{"name", label},
+                {"mode", "markers"},
+                {"x", rounded_array(column(trials, angle), shown, 6, kDeg)},
+                {"y", rounded_array(column(trials, omega), shown, 6)},
+                {"color", color},
+                {"symbol", symbol},
+                {"size", size}};
   };
-  json scatter = json::array({markers("converged", conv, "good", "circle", 5), markers("failed", fail, "bad", "x", 6)});
+  json scatter = json::array(
+      {markers("converged", conv, "good", "circle", 5), markers("failed", fail, "bad", "x", 6)});
   if (guaranteed >= 0) {
     scatter.push_back(markers("guaranteed", guar, "c2", "circle-open", 8));
     scatter.push_back(markers("guaranteed but failed", counter, "ink", "diamond", 9));
@@ -1174,16 +1076,25 @@ void Builder::basin() {
     const JsonAt b = s.at("guarantee_boundary");
     const auto a = b.numbers("angle");
     if (!a) b.fail(b.key_path("angle"), "missing (rad)");
-    const std::pair<const char*, const char*> curves[] = {{"tracking_omega", "tracking guarantee: Psi < 1, |e_w|^2 <= (2/lambda) k_R (1 - Psi)"},
-                                                          {"attitude_omega", "attitude-only guarantee: Psi < 2, |e_w|^2 <= (2/lambda) k_R (2 - Psi)"}};
+    const std::pair<const char*, const char*> curves[] = {
+        {"tracking_omega", "tracking guarantee: Psi < 1, |e_w|^2 <= (2/lambda) k_R (1 - Psi)"},
+        {"attitude_omega",
+         "attitude-only guarantee: Psi < 2, |e_w|^2 <= (2/lambda) k_R (2 - Psi)"}};
     bool first = true;
     for (const auto& [key, name] : curves) {
       const auto w = b.numbers(key);
       if (!w) continue;
       if (w->size() != a->size()) b.fail(b.key_path(key), "needs one value per angle");
       json x = json::array(), y = json::array();
-      for (std::size_t i = 0; i < a->size(); ++i) x.push_back(rounded((*a)[i] * kDeg, 7)), y.push_back(rounded((*w)[i], 7));
-      boundary.push_back({{"name", name}, {"mode", "lines"}, {"x", x}, {"y", y}, {"color", "ink"}, {"dash", first ? "solid" : "dash"}, {"width", 2}});
+      for (std::size_t i = 0; i < a->size(); ++i)
+        x.push_back(rounded((*a)[i] * kDeg, 7)), y.push_back(rounded((*w)[i], 7));
+      boundary.push_back({{"name", name},
+                          {"mode", "lines"},
+                          {"x", x},
+                          {"y", y},
+                          {"color", "ink"},
+                          {"dash", first ? "solid" : "dash"},
+                          {"width", 2}});
       first = false;
     }
   } else {
@@ -1191,10 +1102,12 @@ void Builder::basin() {
   }
   json sc = scatter;
   sc.insert(sc.end(), boundary.begin(), boundary.end());
-  json sp = xy_plot("basin-trials", "Trials: initial attitude error and angular speed", "initial attitude error (deg)", "initial angular speed |w(0)| (rad/s)", sc);
+  json sp = xy_plot("basin-trials", "Trials: initial attitude error and angular speed",
+                    "initial attitude error (deg)", "initial angular speed |w(0)| (rad/s)", sc);
   double wmax = 0.0;
   for (const double w : column(trials, omega)) wmax = std::max(wmax, w);
-  if (s.has("options")) wmax = std::max(wmax, s.at("options").number("max_body_rate").value_or(0.0));
+  if (s.has("options"))
+    wmax = std::max(wmax, s.at("options").number("max_body_rate").value_or(0.0));
   sp["x_range"] = {0.0, 180.0};
   sp["y_range"] = {0.0, rounded(wmax * 1.02, 4)};
   plots.push_back(sp);
@@ -1204,7 +1117,8 @@ void Builder::basin() {
     std::vector<double> cells(na * nw, 0.0), counts(na * nw, 0.0);
     for (std::size_t k = 0; k < n; ++k) {
       const int i = std::clamp(static_cast<int>(column(trials, angle)[k] / M_PI * na), 0, na - 1);
-      const int j = std::clamp(static_cast<int>(wmax > 0 ? column(trials, omega)[k] / wmax * nw : 0.0), 0, nw - 1);
+      const int j = std::clamp(
+          static_cast<int>(wmax > 0 ? column(trials, omega)[k] / wmax * nw : 0.0), 0, nw - 1);
       counts[static_cast<std::size_t>(j * na + i)] += 1.0;
       cells[static_cast<std::size_t>(j * na + i)] += column(trials, converged)[k] != 0.0;
     }
@@ -1215,20 +1129,29 @@ void Builder::basin() {
       json row = json::array(), trow = json::array();
       for (int i = 0; i < na; ++i) {
         const double c = counts[static_cast<std::size_t>(j * na + i)];
-        row.push_back(c > 0 ? json(rounded(cells[static_cast<std::size_t>(j * na + i)] / c, 4)) : json(nullptr));
-        trow.push_back(g(cells[static_cast<std::size_t>(j * na + i)]) + " of " + g(c) + " converged");
+        row.push_back(c > 0 ? json(rounded(cells[static_cast<std::size_t>(j * na + i)] / c, 4))
+                            : json(nullptr));
+        trow.push_back(g(cells[static_cast<std::size_t>(j * na + i)]) + " of " + g(c) +
+                       " converged");
       }
       z.push_back(row), text.push_back(trow);
     }
-    json heat = {{"name", "converged fraction"}, {"mode", "heatmap"}, {"x", x}, {"y", y}, {"z", z}, {"text", text}};
+    json heat = {{"name", "converged fraction"},
+                 {"mode", "heatmap"},
+                 {"x", x},
+                 {"y", y},
+                 {"z", z},
+                 {"text", text}};
     json tr = json::array({heat});
     tr.insert(tr.end(), boundary.begin(), boundary.end());
-    json mp = xy_plot("basin-map", "The basin as a map: converged fraction per cell", "initial attitude error (deg)", "initial angular speed |w(0)| (rad/s)", tr);
+    json mp = xy_plot("basin-map", "The basin as a map: converged fraction per cell",
+                      "initial attitude error (deg)", "initial angular speed |w(0)| (rad/s)", tr);
     mp["x_range"] = {0.0, 180.0};
     mp["y_range"] = {0.0, rounded(wmax, 4)};
     plots.push_back(mp);
   }
-  groups_.push_back({{"id", "basin"}, {"title", "Basin of attraction"}, {"vehicle", nullptr}, {"plots", plots}});
+  groups_.push_back(
+      {{"id", "basin"}, {"title", "Basin of attraction"}, {"vehicle", nullptr}, {"plots", plots}});
   out_["phases"] = json::array();
   out_["contacts"] = json::array();
 }
@@ -1239,10 +1162,17 @@ json Builder::build() {
   read_world();
   switch (kind) {
     case ReportKind::kFly:
-    case ReportKind::kRun: fly_or_run(kind); break;
-    case ReportKind::kPlan: plan(); break;
-    case ReportKind::kBasin: basin(); break;
-    case ReportKind::kAuto: break;
+    case ReportKind::kRun:
+      fly_or_run(kind);
+      break;
+    case ReportKind::kPlan:
+      plan();
+      break;
+    case ReportKind::kBasin:
+      basin();
+      break;
+    case ReportKind::kAuto:
+      break;
   }
   const JsonAt s = summary();
   std::string title = s.string("title").value_or("");
@@ -1253,13 +1183,15 @@ json Builder::build() {
   switch (kind) {
     case ReportKind::kFly:
       if (title.empty()) title = "Flight" + (src_name.empty() ? "" : ": " + src_name);
-      subtitle = vehicle + (s.has("controller") ? ", " + *s.string("controller") + " controller" : "") +
-                 (s.boolean("feed_forward").value_or(false) ? " + flatness feed-forward" : "") +
-                 (s.boolean("motor_lag_compensation").value_or(false) ? " + motor-lag compensation" : "");
+      subtitle =
+          vehicle + (s.has("controller") ? ", " + *s.string("controller") + " controller" : "") +
+          (s.boolean("feed_forward").value_or(false) ? " + flatness feed-forward" : "") +
+          (s.boolean("motor_lag_compensation").value_or(false) ? " + motor-lag compensation" : "");
       break;
     case ReportKind::kPlan:
       if (title.empty()) title = "Plan" + (src_name.empty() ? "" : ": " + src_name);
-      subtitle = "the trajectory through the flatness map, against the " + vehicles_[0].name + "'s limits";
+      subtitle =
+          "the trajectory through the flatness map, against the " + vehicles_[0].name + "'s limits";
       break;
     case ReportKind::kBasin:
       if (title.empty()) title = "Basin of attraction" + (vehicle.empty() ? "" : ": " + vehicle);
@@ -1268,8 +1200,11 @@ json Builder::build() {
                  (s.has("seed") ? ", seed " + g(*s.number("seed")) : "");
       break;
     default:
-      if (title.empty()) title = src_name.empty() ? "Run: " + fs::absolute(dir_).filename().string() : "Run: " + src_name;
-      subtitle = std::to_string(vehicles_.size()) + (vehicles_.size() == 1 ? " vehicle" : " vehicles");
+      if (title.empty())
+        title = src_name.empty() ? "Run: " + fs::absolute(dir_).filename().string()
+                                 : "Run: " + src_name;
+      subtitle =
+          std::to_string(vehicles_.size()) + (vehicles_.size() == 1 ? " vehicle" : " vehicles");
       break;
   }
   json passed = nullptr;

@@ -34,9 +34,10 @@ ReportTable read_report_csv(const std::filesystem::path& path) {
   for (std::size_t r = 1; r < rows.size(); ++r) {
     const CsvRow& row = rows[r];
     if (row.fields.size() != n) {
-      throw InputError("row", "has " + std::to_string(row.fields.size()) + " fields, the header " +
-                                  std::to_string(n),
-                       source, row.line);
+      throw InputError(
+          "row",
+          "has " + std::to_string(row.fields.size()) + " fields, the header " + std::to_string(n),
+          source, row.line);
     }
     for (std::size_t c = 0; c < n; ++c) {
       table.columns[c].push_back(
@@ -74,7 +75,9 @@ void JsonAt::fail(const std::string& key, const std::string& message) const {
   throw InputError(key.empty() ? (path.empty() ? "summary" : path) : key, message, file);
 }
 
-JsonAt JsonAt::at(const char* key) const { return {value.at(key), key_path(key), file}; }
+JsonAt JsonAt::at(const char* key) const {
+  return {value.at(key), key_path(key), file};
+}
 
 JsonAt JsonAt::at(std::size_t index) const {
   return {value.at(index), path + "[" + std::to_string(index) + "]", file};

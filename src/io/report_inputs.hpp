@@ -1,6 +1,8 @@
 #pragma once
 // Reading a run folder for the report (docs/report.md, "Input contract"): files to value
 // types, with errors that name the file, line and key. Internal to src/io.
+#include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -41,5 +43,37 @@ struct JsonAt {
   std::vector<JsonAt> objects(const char* key) const;
   std::optional<std::vector<double>> numbers(const char* key) const;
 };
+
+inline constexpr double kDeg = 180.0 / M_PI;
+
+// ---- summary tables and world (report_summary.cpp) ----------------------------------------
+
+// A limit line of a plot: {y, label, color, dash}.
+nlohmann::json hline(double y, const std::string& label, const std::string& color = "limit",
+                     const std::string& dash = "dash");
+
+// The numeric keys of `object` as metrics {vehicle, label, value, unit}, the unit from the
+// key's suffix ("max_position_error_m": "max position error", m), `skip` left out.
+void add_metrics(const nlohmann::json& object, const nlohmann::json& vehicle,
+                 nlohmann::json& metrics, const std::vector<std::string>& skip = {});
+// The scalar keys of a summary, as [key, text] rows.
+nlohmann::json details_of(const nlohmann::json& summary);
+
+nlohmann::json criterion(const std::string& name, const nlohmann::json& vehicle,
+                         const nlohmann::json& value, const nlohmann::json& limit,
+                         const std::string& comparison, const std::string& unit,
+                         const nlohmann::json& passed);
+// The vehicle named by item[key] (a name in `vehicles` or an index), -1 when absent;
+// InputError naming the key otherwise.
+int vehicle_index(const JsonAt& item, const char* key, const std::vector<std::string>& vehicles);
+// s["criteria"]: {name, passed, vehicle?, value?, limit?, comparison?, unit?, series?}; a
+// criterion with a series and a limit adds a limit line to series_limits[{vehicle, series}].
+nlohmann::json read_criteria(const JsonAt& s, const std::vector<std::string>& vehicles,
+                             int vehicle_default,
+                             std::map<std::pair<int, std::string>, nlohmann::json>& series_limits);
+// The criteria a summary states by its keys (fly, plan): feasibility and divergence.
+void standard_criteria(const JsonAt& s, nlohmann::json& criteria);
+// A world object: bounds, boxes, polytopes (n . x <= d), windows; defaults filled in.
+nlohmann::json read_world_json(const JsonAt& w);
 
 }  // namespace flatflight::io::detail

@@ -100,8 +100,10 @@ TEST(ReportDecimation, KeepsTheMinimumAndMaximumOfEveryBucket) {
     const std::size_t b0 = (start * buckets + v.size() - 1) / v.size();  // first whole bucket
     const std::size_t b1 = b0 + 4;
     const std::size_t i0 = b0 * v.size() / buckets, i1 = b1 * v.size() / buckets;
-    const double hi = *std::max_element(v.begin() + static_cast<long>(i0), v.begin() + static_cast<long>(i1));
-    const double lo = *std::min_element(v.begin() + static_cast<long>(i0), v.begin() + static_cast<long>(i1));
+    const double hi =
+        *std::max_element(v.begin() + static_cast<long>(i0), v.begin() + static_cast<long>(i1));
+    const double lo =
+        *std::min_element(v.begin() + static_cast<long>(i0), v.begin() + static_cast<long>(i1));
     double kept_hi = -1e300, kept_lo = 1e300;
     for (const std::size_t i : idx) {
       if (i >= i0 && i < i1) kept_hi = std::max(kept_hi, v[i]), kept_lo = std::min(kept_lo, v[i]);
@@ -223,7 +225,8 @@ TEST(ReportContract, ErrorsNameTheFileLineAndKey) {
   EXPECT_NE(e.find("summary.json:3: file: not JSON"), std::string::npos) << e;
 
   write(dir / "summary.json", kFlySummary);
-  write(dir / "world.json", R"({"windows": [{"center": [0,0,0], "normal": [1,0,0], "long_axis": [0,1,0],
+  write(dir / "world.json",
+        R"({"windows": [{"center": [0,0,0], "normal": [1,0,0], "long_axis": [0,1,0],
     "long_side": 0.1, "short_side": 0.2}]})");
   e = error_of([&] { data_of(dir); });
   EXPECT_NE(e.find("windows[0].short_side"), std::string::npos) << e;

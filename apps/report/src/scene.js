@@ -13,12 +13,20 @@ import { locate } from './timeline.js';
 const FRONT = 0xef4444;
 const ARM = 0x1f2937;
 
-function webglAvailable() {
+// WebGL, and whether it is a software rasteriser (SwiftShader, llvmpipe: a headless browser
+// or a machine without a GPU), where antialiasing and a large shadow map cost seconds.
+function webglInfo() {
   try {
     const c = document.createElement('canvas');
-    return !!(window.WebGLRenderingContext && (c.getContext('webgl2') || c.getContext('webgl')));
+    const gl = window.WebGLRenderingContext && (c.getContext('webgl2') || c.getContext('webgl'));
+    if (!gl) return { ok: false };
+    const ext = gl.getExtension('WEBGL_debug_renderer_info');
+    const name = ext ? String(gl.getParameter(ext.UNMASKED_RENDERER_WEBGL)) : '';
+    const lose = gl.getExtension('WEBGL_lose_context');
+    if (lose) lose.loseContext();
+    return { ok: true, software: /swiftshader|llvmpipe|softpipe|software/i.test(name) };
   } catch (e) {
-    return false;
+    return { ok: false };
   }
 }
 
@@ -59,11 +67,11 @@ function buildQuadrotor(geometry, colorHex, ghost) {
     motor.rotation.x = Math.PI / 2;
     motor.position.copy(p);
     group.add(motor);
-    const disc = new THREE.Mesh(new THREE.CircleGeometry(rr, 40),
+    const disc = new THREE.Mesh(new THREE.CircleGeometry(rr, 32),
       mat(front ? 0xfca5a5 : 0x94a3b8, { transparent: true, opacity: 0.28, side: THREE.DoubleSide }));
     disc.position.set(p.x, p.y, p.z + h * 0.26);
     group.add(disc);
-    const ring = new THREE.Mesh(new THREE.TorusGeometry(rr, Math.max(armR * 0.45, 0.0005), 6, 48), mat(front ? FRONT : 0x475569));
+    const ring = new THREE.Mesh(new THREE.TorusGeometry(rr, Math.max(armR * 0.45, 0.0005), 4, 32), mat(front ? FRONT : 0x475569));
     ring.position.copy(disc.position);
     group.add(ring);
     const blade = new THREE.Group();
@@ -124,7 +132,10 @@ export class SceneView {
     this.contacts = [];
     this.ghosts = [];
     this.follow = false;
-    this.ok = webglAvailable();
+    const info = webglInfo();
+    this.ok = info.ok;
+    // Full quality on a GPU, or when asked for (#hq, e.g. for screenshots).
+    this.lite = info.software && !/hq/.test(location.hash);
     this.build();
   }
 
@@ -138,8 +149,8 @@ export class SceneView {
       view.append(el('div', { class: 'ff-nowebgl', text: 'This browser has no WebGL: the 3D replay cannot be drawn (the plots below do not need it).' }));
       return;
     }
-    const renderer = new THREE.WebGLRenderer({ antialias: true, alpha: true });
-    renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    const renderer = new THREE.WebGLRenderer({ antialias: !this.lite, alpha: true });
+    renderer.setPixelRatio(this.lite ? 1 : Math.min(window.devicePixelRatio || 1, 2));
     renderer.shadowMap.enabled = true;
     renderer.shadowMap.type = THREE.PCFShadowMap;
     renderer.domElement.id = 'ff-scene-canvas';
@@ -172,7 +183,7 @@ export class SceneView {
     sun.position.copy(centre).add(new THREE.Vector3(0.35 * extent, -0.55 * extent, 1.6 * extent));
     sun.target.position.copy(centre);
     sun.castShadow = true;
-    sun.shadow.mapSize.set(2048, 2048);
+    sun.shadow.mapSize.set(this.lite ? 1024 : 2048, this.lite ? 1024 : 2048);
     const sc = sun.shadow.camera;
     sc.left = sc.bottom = -extent; sc.right = sc.top = extent; sc.near = 0.01; sc.far = 6 * extent;
     sun.shadow.bias = -0.0005;
@@ -294,7 +305,7 @@ export class SceneView {
     this.hud = el('div', { class: 'ff-hud' });
     view.append(this.hud);
     const legend = el('div', { class: 'ff-legend3d' },
-      data.vehicles.map((v, i) => el('div', {}, el('span', { class: 'ff-sw', style: `background:${vehicleColor(data, i)}` }), `${v.name} (flown)`)),
+      data.vehicles.map((v, i) => el('div', {}, el('span', { class: 'ff-sw', style: `background:${vehicleColor(data, i)}` }), `${v.name} (${data.kind === 'plan' ? 'planned' : 'flown'})`)),
       data.vehicles.some((v) => v.reference) ? el('div', {}, el('span', { class: 'ff-sw dash' }), 'reference') : null,
       (world.windows || []).length ? el('div', {}, el('span', { class: 'ff-sw', style: 'background:#f59e0b;height:6px' }), 'window frame') : null,
       (world.boxes || []).length + (world.polytopes || []).length ? el('div', {}, el('span', { class: 'ff-sw', style: 'background:#64748b;height:6px' }), 'obstacle') : null,
@@ -420,7 +431,7 @@ export class SceneView {
         this.controls.update();
       }
     });
-    if (this.vehicles.length) hud.push('<span style="color:#94a3b8">tilt from the log\'s quaternion</span>');
+    if (this.vehicles.length) hud.push(`<span style="color:#94a3b8">tilt from the ${this.data.kind === 'plan' ? 'flatness map' : 'log'}'s quaternion</span>`);
     for (const c of this.contacts) {
       const age = t - c.c.time;
       c.mesh.visible = age >= 0;
