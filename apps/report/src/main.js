@@ -21,10 +21,10 @@ function header(data) {
       el('span', { class: 'ff-verdict ' + verdict[0], 'data-testid': 'verdict', text: verdict[1] })));
 }
 
-function replaySection(app, data, timeline) {
-  const section = el('section', { class: 'ff-section', id: 'ff-replay' });
+function replaySection(section, data, timeline) {
+  section.innerHTML = '';
+  section.style.minHeight = '';
   section.append(el('h2', { text: data.kind === 'plan' ? '3D: the planned trajectory, flown by its flatness attitude' : '3D replay' }));
-  app.append(section);
   const view = new SceneView(section, data, timeline);
   const card = section.querySelector('.ff-scene');
   const play = el('button', { class: 'ff-btn ff-primary', id: 'ff-play', text: 'Play', onclick: () => timeline.toggle() });
@@ -98,14 +98,18 @@ async function main() {
   const range = data.time_range || [0, 0];
   const timeline = new Timeline(range[0], range[1]);
   state.timeline = timeline;
-  if ((data.vehicles || []).length && !/no3d/.test(location.hash)) {
-    state.scene = replaySection(app, data, timeline);
-  }
-  state.timings.scene_ms = performance.now() - t0;
+  // The 3D view is built after the first plots: a software WebGL (a headless browser) would
+  // otherwise slow every plot's paint. Its place is held so that nothing moves.
+  const replay = (data.vehicles || []).length && !/no3d/.test(location.hash)
+    ? el('section', { class: 'ff-section', id: 'ff-replay', style: 'min-height:660px' }) : null;
+  if (replay) app.append(replay);
   const plots = new PlotPanel(app, data, timeline);
   state.plots = plots;
   state.showGroup = (id) => plots.show(id);
   if (plots.groups.length) await plots.show(plots.groups[0].id);
+  state.timings.plots_ms = performance.now() - t0;
+  if (replay) state.scene = replaySection(replay, data, timeline);
+  state.timings.scene_ms = performance.now() - t0;
   timeline.emit();
   app.append(el('div', { class: 'ff-footer', text: `flatflight report (${data.kind}). Series are decimated for display (minimum and maximum of each bucket, so no extreme is lost) and rounded to 7 significant digits; the tables show the run's own numbers.` }));
   await new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r)));

@@ -68,7 +68,7 @@ function buildQuadrotor(geometry, colorHex, ghost) {
     motor.position.copy(p);
     group.add(motor);
     const disc = new THREE.Mesh(new THREE.CircleGeometry(rr, 32),
-      mat(front ? 0xfca5a5 : 0x94a3b8, { transparent: true, opacity: 0.28, side: THREE.DoubleSide }));
+      mat(front ? 0xfca5a5 : 0x94a3b8, { transparent: true, opacity: 0.28 }));
     disc.position.set(p.x, p.y, p.z + h * 0.26);
     group.add(disc);
     const ring = new THREE.Mesh(new THREE.TorusGeometry(rr, Math.max(armR * 0.45, 0.0005), 4, 32), mat(front ? FRONT : 0x475569));
@@ -83,7 +83,14 @@ function buildQuadrotor(geometry, colorHex, ghost) {
     blades.push(blade);
   });
   // The thrust direction b3: the attitude a reader wants to see at a window.
-  const arrow = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(0, 0, 0), tip * 1.1, colorHex, tip * 0.22, tip * 0.12);
+  const arrow = new THREE.Group();
+  const shaft = new THREE.Mesh(new THREE.CylinderGeometry(armR * 0.6, armR * 0.6, tip * 0.9, 8), mat(colorHex));
+  shaft.rotation.x = Math.PI / 2;
+  shaft.position.z = tip * 0.45;
+  const head = new THREE.Mesh(new THREE.ConeGeometry(tip * 0.06, tip * 0.22, 12), mat(colorHex));
+  head.rotation.x = Math.PI / 2;
+  head.position.z = tip * 1.0;
+  arrow.add(shaft, head);
   arrow.visible = !ghost;
   group.add(arrow);
   group.userData.blades = blades;
@@ -151,7 +158,7 @@ export class SceneView {
     }
     const renderer = new THREE.WebGLRenderer({ antialias: !this.lite, alpha: true });
     renderer.setPixelRatio(this.lite ? 1 : Math.min(window.devicePixelRatio || 1, 2));
-    renderer.shadowMap.enabled = true;
+    renderer.shadowMap.enabled = !this.lite;  // software WebGL: no shadow pass
     renderer.shadowMap.type = THREE.PCFShadowMap;
     renderer.domElement.id = 'ff-scene-canvas';
     renderer.domElement.tabIndex = 0;
@@ -214,7 +221,8 @@ export class SceneView {
       if (pos.length < 6) return null;
       const g = new LineGeometry();
       g.setPositions(pos);
-      const m = new LineMaterial({ color, linewidth: width, dashed, dashSize: extent / 60, gapSize: extent / 90, transparent: opacity < 1, opacity });
+      // Every line is "dashed" (a solid one with no gap), so that all share one shader.
+      const m = new LineMaterial({ color, linewidth: width, dashed: true, dashSize: extent / 60, gapSize: dashed ? extent / 90 : 0, transparent: opacity < 1, opacity });
       this.lineMaterials.push(m);
       const l = new Line2(g, m);
       l.computeLineDistances();
