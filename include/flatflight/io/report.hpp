@@ -7,9 +7,10 @@
 // inlined. The input contract (which files of a run folder are read, which keys) is
 // docs/report.md; everything in it is optional except the minimum each kind needs.
 //
-// Data flow: read_report_inputs (files -> value types, no computation), then
-// report_data_json (decimated series, derived display quantities named as such), then
-// report_html (the bundle's template with the data inlined and escaped).
+// Data flow: report_data_json reads the folder (src/io/report_inputs.*: files to values,
+// errors naming file, line and key) and lays out the page's data (decimated series; derived
+// display quantities, such as tilt from the quaternion, named as such); report_html inlines
+// it, escaped, into the bundle's template.
 #include <cstddef>
 #include <filesystem>
 #include <optional>
@@ -49,8 +50,8 @@ struct ReportOptions {
   // plot_buckets equal runs of samples (so no extreme is dropped); the replay keeps at most
   // max_frames evenly spaced samples; the basin scatter at most max_scatter trials per
   // outcome (every counter-example is kept).
-  std::size_t plot_buckets = 1000;
-  std::size_t max_frames = 4000;
+  std::size_t plot_buckets = 600;
+  std::size_t max_frames = 2500;
   std::size_t max_scatter = 4000;
 };
 
