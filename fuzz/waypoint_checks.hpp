@@ -5,6 +5,7 @@
 #include <string>
 
 #include "flatflight/io/waypoints.hpp"
+#include "flatflight/planning/waypoint_problem.hpp"
 #include "flatflight/trajectory/min_derivative.hpp"
 #include "fuzz_support.hpp"
 
@@ -21,7 +22,7 @@ inline void check_waypoint_file(const io::WaypointFile& file) {
   if (file.waypoints.size() > 64) return;
   for (int order = 2; order <= 4; ++order) {
     expect_input_error_only([&] {
-      const io::WaypointProblem problem = io::make_waypoint_problem(file, order);
+      const planning::WaypointProblem problem = planning::make_waypoint_problem(file, order);
       for (double d : problem.position.durations()) {
         require(std::isfinite(d) && d > 0.0, "problem with a non-positive duration");
       }

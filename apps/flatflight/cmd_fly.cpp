@@ -17,7 +17,8 @@
 #include "flatflight/model/presets.hpp"
 #include "flatflight/sim/tracking.hpp"
 #include "flatflight/trajectory/refit.hpp"
-#include "plan_pipeline.hpp"
+#include "flatflight/planning/waypoint_problem.hpp"
+#include "flatflight/trajectory/derivative_order.hpp"
 
 namespace flatflight::cli {
 namespace {
@@ -84,10 +85,10 @@ int cmd_fly(const Arguments& argv) {
   } else {
     source = args.positionals()[0];
     const io::WaypointFile file = io::read_waypoints(source);
-    const PlannedTrajectory plan = plan_waypoints(file, file.order.value_or(4));
+    const planning::PlannedTrajectory plan = planning::plan_waypoints(file);
     traj = plan.trajectory;
     std::printf("plan: %zu waypoints from %s, %s, %d pieces, %s s, cost %s\n",
-                file.waypoints.size(), source.c_str(), order_words(plan.order),
+                file.waypoints.size(), source.c_str(), trajectory::order_words(plan.order).c_str(),
                 traj.piece_count(), g(traj.total_duration()).c_str(), g(plan.cost).c_str());
   }
   const auto max_speed = trajectory::max_norm(traj, 1, 0, 3, 1e-9);
@@ -117,7 +118,7 @@ int cmd_fly(const Arguments& argv) {
   const double T = traj.total_duration();
 
   std::filesystem::create_directories(out_dir);
-  io::write_trajectory(out_dir / "trajectory.json", traj, io::TrajectoryFormat::json);
+  io::write_trajectory(out_dir / "trajectory.json", traj, io::TrajectoryFormat::kJson);
   io::write_log_csv(out_dir / "log.csv", log);
   nlohmann::json summary = {
       {"source", source},

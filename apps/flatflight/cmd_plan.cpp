@@ -10,8 +10,9 @@
 #include "flatflight/error.hpp"
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/io/waypoints.hpp"
+#include "flatflight/planning/waypoint_problem.hpp"
+#include "flatflight/trajectory/derivative_order.hpp"
 #include "flatflight/trajectory/refit.hpp"
-#include "plan_pipeline.hpp"
 
 namespace flatflight::cli {
 namespace {
@@ -57,7 +58,7 @@ int cmd_plan(const Arguments& argv) {
                      std::to_string(args.positionals().size()) + " (see --help)");
   }
   const std::string out = args.string("out");
-  io::TrajectoryFormat format = io::TrajectoryFormat::json;
+  io::TrajectoryFormat format = io::TrajectoryFormat::kJson;
   if (args.has("format")) {
     try {
       format = io::parse_trajectory_format(args.string("format"));
@@ -65,9 +66,9 @@ int cmd_plan(const Arguments& argv) {
       throw UsageError("--format: " + e.message());
     }
   } else if (out.size() >= 4 && out.substr(out.size() - 4) == ".csv") {
-    format = io::TrajectoryFormat::crazyflie;
+    format = io::TrajectoryFormat::kCrazyflie;
   }
-  if (args.has("rate") && format != io::TrajectoryFormat::samples) {
+  if (args.has("rate") && format != io::TrajectoryFormat::kSamples) {
     throw UsageError("--rate applies to --format samples only");
   }
   io::TrajectoryWriteOptions write_options;
@@ -77,15 +78,15 @@ int cmd_plan(const Arguments& argv) {
   if (args.has("max-pieces") && max_pieces < 1) throw UsageError("--max-pieces: must be >= 1");
 
   const io::WaypointFile file = io::read_waypoints(args.positionals()[0]);
-  int order = file.order.value_or(4);
+  int order = file.order.value_or(planning::kDefaultOrder);
   if (args.has("order")) {
     try {
-      order = io::parse_order_name(args.string("order"));
+      order = trajectory::order_from_name(args.string("order"));
     } catch (const InputError& e) {
       throw UsageError("--order: " + e.message());
     }
   }
-  const PlannedTrajectory plan = plan_waypoints(file, order);
+  const planning::PlannedTrajectory plan = planning::plan_waypoints(file, order);
   const trajectory::PiecewisePolynomial& traj = plan.trajectory;
 
   std::optional<trajectory::RefitResult> refit;
@@ -101,7 +102,7 @@ int cmd_plan(const Arguments& argv) {
 
   std::printf(
       "waypoints: %zu from %s, %s, durations %s\n", file.waypoints.size(), file.source.c_str(),
-      order_words(order),
+      trajectory::order_words(order).c_str(),
       plan.durations_allocated ? "allocated (trapezoidal speed profile)" : "from the file's times");
   std::printf("pieces: %d (degree %d)\n", traj.piece_count(), traj.degree());
   std::printf("total time: %s s\n", g(traj.total_duration()).c_str());

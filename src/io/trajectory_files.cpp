@@ -10,19 +10,19 @@
 namespace flatflight::io {
 
 TrajectoryFormat parse_trajectory_format(const std::string& name) {
-  if (name == "json") return TrajectoryFormat::json;
-  if (name == "crazyflie") return TrajectoryFormat::crazyflie;
-  if (name == "samples") return TrajectoryFormat::samples;
+  if (name == "json") return TrajectoryFormat::kJson;
+  if (name == "crazyflie") return TrajectoryFormat::kCrazyflie;
+  if (name == "samples") return TrajectoryFormat::kSamples;
   throw InputError("format", "expected json, crazyflie or samples, got '" + name + "'");
 }
 
 std::string to_string(TrajectoryFormat format) {
   switch (format) {
-    case TrajectoryFormat::json:
+    case TrajectoryFormat::kJson:
       return "json";
-    case TrajectoryFormat::crazyflie:
+    case TrajectoryFormat::kCrazyflie:
       return "crazyflie";
-    case TrajectoryFormat::samples:
+    case TrajectoryFormat::kSamples:
       return "samples";
   }
   return "unknown";
@@ -51,13 +51,13 @@ std::vector<std::string> write_trajectory(const std::filesystem::path& path,
                                           const TrajectoryWriteOptions& options) {
   std::vector<std::string> warnings;
   switch (format) {
-    case TrajectoryFormat::json:
+    case TrajectoryFormat::kJson:
       write_file_atomically(path, format_trajectory_json(trajectory));
       break;
-    case TrajectoryFormat::crazyflie:
+    case TrajectoryFormat::kCrazyflie:
       write_file_atomically(path, format_crazyflie_csv(trajectory, &warnings));
       break;
-    case TrajectoryFormat::samples:
+    case TrajectoryFormat::kSamples:
       write_file_atomically(path, format_samples_csv(trajectory, options.sample_rate));
       break;
   }

@@ -8,7 +8,7 @@
 #include "csv_text.hpp"
 #include "flatflight/error.hpp"
 #include "flatflight/io/atomic_file.hpp"
-#include "flatflight/trajectory/time_allocation.hpp"
+#include "flatflight/trajectory/derivative_order.hpp"
 
 namespace flatflight::io {
 namespace {
@@ -98,16 +98,22 @@ Boundary boundary_from(const YamlReader& r, const YAML::Node& node, const std::s
   b.given = true;
   b.line = line_of(node);
   if (w == "rest") {
-    b.kind = BoundaryKind::rest;
+    b.kind = BoundaryKind::kRest;
   } else if (w == "free") {
-    b.kind = BoundaryKind::free;
+    b.kind = BoundaryKind::kFree;
   } else {
     r.fail(field, "expected rest or free, got '" + w + "'", node);
   }
   return b;
 }
 
-// Checks shared by both formats.
+
+}  // namespace
+
+const char* derivative_key(int derivative) {
+  return derivative >= 0 && derivative < 4 ? kDerivativeNames[derivative] : "derivative";
+}
+
 void validate(const WaypointFile& f) {
   if (f.waypoints.size() < 2) {
     throw InputError("waypoints",
@@ -139,35 +145,13 @@ void validate(const WaypointFile& f) {
                        "duration (give times to hover there)",
                        f.source, w.line);
     }
-    if (f.yaw_mode == YawMode::face_travel && w.yaw) {
+    if (f.yaw_mode == YawMode::kFaceTravel && w.yaw) {
       throw InputError(field + ".yaw", "contradicts yaw mode face_travel", f.source, w.yaw_line);
     }
   }
-  if (f.yaw_mode == YawMode::face_travel && f.waypoints.front().yaw) {
+  if (f.yaw_mode == YawMode::kFaceTravel && f.waypoints.front().yaw) {
     throw InputError("waypoints[0].yaw", "contradicts yaw mode face_travel", f.source,
                      f.waypoints.front().yaw_line);
-  }
-}
-
-}  // namespace
-
-int parse_order_name(const std::string& name, const std::string& field) {
-  if (name == "acc" || name == "acceleration") return 2;
-  if (name == "jerk") return 3;
-  if (name == "snap") return 4;
-  throw InputError(field, "expected acc, jerk or snap, got '" + name + "'");
-}
-
-std::string order_name(int order) {
-  switch (order) {
-    case 2:
-      return "acc";
-    case 3:
-      return "jerk";
-    case 4:
-      return "snap";
-    default:
-      return "order " + std::to_string(order);
   }
 }
 
@@ -202,7 +186,7 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
         r.fail(key, "unsupported (this reader knows version 1)", node);
     } else if (key == "order") {
       try {
-        f.order = parse_order_name(r.word(node, key));
+        f.order = trajectory::order_from_name(r.word(node, key));
       } catch (const InputError& e) {
         r.fail(key, e.message(), node);
       }
@@ -228,22 +212,20 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
         if (ykey == "mode") {
           yaw_mode_given = true;
           if (w == "waypoints") {
-            f.yaw_mode = YawMode::waypoints;
+            f.yaw_mode = YawMode::kWaypoints;
           } else if (w == "face_travel") {
-            f.yaw_mode = YawMode::face_travel;
+            f.yaw_mode = YawMode::kFaceTravel;
           } else if (w == "none") {
-            f.yaw_mode = YawMode::none;
+            f.yaw_mode = YawMode::kNone;
           } else {
             r.fail(key + ".mode", "expected waypoints, face_travel or none, got '" + w + "'",
                    ynode);
           }
         } else {
-          if (w == "acc" || w == "acceleration") {
-            f.yaw_order = 2;
-          } else if (w == "jerk") {
-            f.yaw_order = 3;
-          } else {
-            r.fail(key + ".order", "expected acc or jerk, got '" + w + "'", ynode);
+          try {
+            f.yaw_order = trajectory::order_from_name(w, key + ".order", 2, 3);
+          } catch (const InputError& e) {
+            r.fail(key + ".order", e.message(), ynode);
           }
         }
       }
@@ -285,8 +267,8 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
   if (!have_waypoints) r.fail("waypoints", "missing", root);
   bool any_yaw = false;
   for (const auto& w : f.waypoints) any_yaw = any_yaw || w.yaw.has_value();
-  if (!yaw_mode_given && any_yaw) f.yaw_mode = YawMode::waypoints;
-  if (f.yaw_mode == YawMode::none && any_yaw) {
+  if (!yaw_mode_given && any_yaw) f.yaw_mode = YawMode::kWaypoints;
+  if (f.yaw_mode == YawMode::kNone && any_yaw) {
     throw InputError("yaw.mode", "is none but waypoints give a yaw", source, f.yaw_line);
   }
   validate(f);
@@ -348,7 +330,7 @@ WaypointFile parse_waypoints_csv(std::string_view text, const std::string& sourc
     }
     f.waypoints.push_back(w);
   }
-  if (col_yaw >= 0) f.yaw_mode = YawMode::waypoints;
+  if (col_yaw >= 0) f.yaw_mode = YawMode::kWaypoints;
   if (f.waypoints.size() < 2) {
     throw InputError("waypoints",
                      "at least 2 waypoints are needed, got " + std::to_string(f.waypoints.size()),
@@ -364,88 +346,6 @@ WaypointFile read_waypoints(const std::filesystem::path& path) {
     return parse_waypoints_csv(text, path.string());
   }
   return parse_waypoints_yaml(text, path.string());
-}
-
-WaypointProblem make_waypoint_problem(const WaypointFile& file, int order) {
-  if (order < 2 || order > 4) throw InputError("order", "must be 2 (acc), 3 (jerk) or 4 (snap)");
-  validate(file);
-  const int n = static_cast<int>(file.waypoints.size());
-  Eigen::MatrixXd points(3, n);
-  for (int j = 0; j < n; ++j) points.col(j) = file.waypoints[j].position;
-
-  std::vector<double> durations;
-  bool allocated = false;
-  if (file.has_times()) {
-    for (int j = 0; j + 1 < n; ++j) {
-      durations.push_back(*file.waypoints[j + 1].time - *file.waypoints[j].time);
-    }
-  } else {
-    durations =
-        trajectory::trapezoidal_durations(points, file.max_speed.value_or(kDefaultMaxSpeed),
-                                          file.max_acceleration.value_or(kDefaultMaxAcceleration));
-    allocated = true;
-  }
-  for (int j = 0; j + 1 < n; ++j) {
-    if (!(durations[j] > 0.0) || !std::isfinite(durations[j])) {
-      const std::string field = "waypoints[" + std::to_string(j + 1) + "]";
-      if (allocated) {
-        throw InputError(field,
-                         "time allocation gives this piece a duration that is not positive "
-                         "and finite (" +
-                             format_double(durations[j]) + " s): coordinates too large?",
-                         file.source, file.waypoints[j + 1].line);
-      }
-      // Distinct times can still give a difference that is not finite far from t = 0.
-      throw InputError(field + ".time", "gives a piece of non-positive or infinite duration",
-                       file.source, file.waypoints[j + 1].time_line);
-    }
-  }
-
-  trajectory::MinimumDerivativeProblem problem(order, points, durations);
-  if (file.start.kind == BoundaryKind::free) {
-    for (int r = 1; r < order; ++r) problem.set_free(0, r);
-  }
-  if (file.end.kind == BoundaryKind::free) {
-    for (int r = 1; r < order; ++r) problem.set_free(n - 1, r);
-  }
-  for (int j = 0; j < n; ++j) {
-    const Waypoint& w = file.waypoints[j];
-    const Boundary* end = j == 0 ? &file.start : j == n - 1 ? &file.end : nullptr;
-    for (int r = 1; r <= 3; ++r) {
-      const auto& fixed = w.derivatives[r - 1];
-      if (!fixed) continue;
-      const std::string field = "waypoints[" + std::to_string(j) + "]." + kDerivativeNames[r];
-      if (r >= order) {
-        std::string allowed;
-        for (int q = 0; q < order; ++q) allowed += std::string(q ? ", " : "") + kDerivativeNames[q];
-        throw InputError(field,
-                         "cannot be fixed in a minimum-" +
-                             std::string(order == 2 ? "acceleration" : order_name(order)) +
-                             " trajectory (it fixes " + allowed + " only)",
-                         file.source, fixed->line);
-      }
-      for (int d = 0; d < 3; ++d) {
-        if (!fixed->axes[d]) continue;
-        const double v = *fixed->axes[d];
-        if (end && end->given && end->kind == BoundaryKind::rest && v != 0.0) {
-          throw InputError(field,
-                           "is " + format_double(v) + " on axis " + "xyz"[d] +
-                               " but the boundary is written as rest (zero)",
-                           file.source, fixed->line);
-        }
-        problem.fix(j, r, d, v);
-      }
-    }
-  }
-
-  WaypointProblem out{std::move(problem), file.yaw_mode, {}, file.yaw_order.value_or(3), allocated};
-  if (file.yaw_mode == YawMode::waypoints) {
-    out.yaw.order = out.yaw_order;
-    out.yaw.durations = durations;
-    for (const auto& w : file.waypoints) out.yaw.yaw.push_back(w.yaw);
-    out.yaw.rest_at_ends = true;
-  }
-  return out;
 }
 
 }  // namespace flatflight::io

@@ -7,6 +7,7 @@
 #include "flatflight/error.hpp"
 #include "flatflight/trajectory/min_derivative.hpp"
 #include "hermite_tables.hpp"
+#include "piecewise_polynomial_access.hpp"
 
 namespace flatflight::trajectory::detail {
 

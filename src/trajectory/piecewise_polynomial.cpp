@@ -7,6 +7,7 @@
 #include <string>
 
 #include "flatflight/error.hpp"
+#include "piecewise_polynomial_access.hpp"
 
 #if defined(__linux__)
 #include <sys/mman.h>

@@ -112,7 +112,7 @@ TEST(CliFlat, TrajectoryFileIsSampled) {
   c[3 * 6 + 1] = 0.2;
   const flatflight::trajectory::PiecewisePolynomial p(4, 5, {2.0}, c);
   const fs::path in = scratch("quintic.json"), out = scratch("quintic.csv");
-  flatflight::io::write_trajectory(in, p, flatflight::io::TrajectoryFormat::json);
+  flatflight::io::write_trajectory(in, p, flatflight::io::TrajectoryFormat::kJson);
   const FlatRun r = run_flat("--trajectory " + in.string() +
                              " --vehicle hummingbird --rate 10 --out " + out.string());
   ASSERT_EQ(r.code, 0) << r.output;
@@ -159,7 +159,7 @@ TEST(CliFlat, BadInputIsRefusedAndWritesNothing) {
   coeffs[2 * 3 + 2] = -9.81 / 2.0;  // z = -g t^2 / 2
   const flatflight::trajectory::PiecewisePolynomial fall(3, 2, {1.0}, coeffs);
   const fs::path in = scratch("fall.json");
-  flatflight::io::write_trajectory(in, fall, flatflight::io::TrajectoryFormat::json);
+  flatflight::io::write_trajectory(in, fall, flatflight::io::TrajectoryFormat::kJson);
   const FlatRun r =
       run_flat("--trajectory " + in.string() + " --vehicle plus --rate 10 --out " + out.string());
   EXPECT_EQ(r.code, 1) << r.output;

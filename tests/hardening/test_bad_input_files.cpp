@@ -15,6 +15,7 @@
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/io/trajectory_json.hpp"
 #include "flatflight/io/waypoints.hpp"
+#include "flatflight/planning/waypoint_problem.hpp"
 #include "flatflight/trajectory/min_derivative.hpp"
 
 namespace flatflight::hardening {
@@ -33,7 +34,7 @@ std::string crazyflie(const std::string& text) {
   return input_error([&] { io::parse_crazyflie_csv(text, "cf.csv"); });
 }
 std::string problem_error(const io::WaypointFile& f, int order) {
-  return input_error([&] { io::make_waypoint_problem(f, order); });
+  return input_error([&] { planning::make_waypoint_problem(f, order); });
 }
 
 const std::string kCrazyflieHeader =

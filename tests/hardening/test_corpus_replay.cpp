@@ -15,6 +15,7 @@
 #include "flatflight/io/samples_csv.hpp"
 #include "flatflight/io/trajectory_json.hpp"
 #include "flatflight/io/waypoints.hpp"
+#include "flatflight/planning/waypoint_problem.hpp"
 #include "flatflight/trajectory/min_derivative.hpp"
 
 namespace flatflight::hardening {
@@ -95,7 +96,7 @@ TEST(CorpusReplay, WaypointFilesPlan) {
   for (const auto& text : corpus("fuzz_waypoints_yaml")) {
     const Thrown t = thrown_by([&] {
       const auto file = io::parse_waypoints_yaml(text, "w.yaml");
-      const auto problem = io::make_waypoint_problem(file, file.order.value_or(4));
+      const auto problem = planning::make_waypoint_problem(file, file.order.value_or(4));
       const auto s = trajectory::solve_minimum_derivative(problem.position);
       for (int j = 0; j < problem.position.waypoint_count(); ++j) {
         const Eigen::VectorXd p = s.trajectory.evaluate(s.trajectory.breakpoints()[j]);

@@ -25,7 +25,7 @@ namespace io = flatflight::io;
 
 namespace {
 
-const fs::path kTraj0 = fs::path(FLATFLIGHT_SHARED_DATA_DIR) / "crazyswarm-traj0.csv";
+const fs::path kTraj0 = fs::path(FLATFLIGHT_TEST_DATA_DIR) / "crazyswarm-traj0.csv";
 
 PiecewisePolynomial random_trajectory(int dim, int degree, int pieces, unsigned seed) {
   std::mt19937 gen(seed);
@@ -232,7 +232,7 @@ TEST(CrazyflieCsv, WarnsAboveThirtyOnePiecesAndStillWrites) {
   EXPECT_TRUE(warnings.empty());
   const auto traj0 = io::read_crazyflie_csv(kTraj0);
   const fs::path out = temp_path("warn.csv");
-  const auto w = io::write_trajectory(out, traj0, io::TrajectoryFormat::crazyflie);
+  const auto w = io::write_trajectory(out, traj0, io::TrajectoryFormat::kCrazyflie);
   ASSERT_EQ(w.size(), 1u);
   EXPECT_NE(w[0].find("32 pieces"), std::string::npos) << w[0];
   EXPECT_NE(w[0].find("31"), std::string::npos) << w[0];
@@ -331,10 +331,10 @@ TEST(TrajectoryFiles, ReadTrajectoryPicksTheReader) {
   const fs::path txt = temp_path("a.txt");
   const fs::path csv = temp_path("a.csv");
   const fs::path samples = temp_path("s.csv");
-  io::write_trajectory(json, traj, io::TrajectoryFormat::json);
+  io::write_trajectory(json, traj, io::TrajectoryFormat::kJson);
   io::write_file_atomically(txt, io::format_trajectory_json(traj));
-  io::write_trajectory(csv, traj, io::TrajectoryFormat::crazyflie);
-  io::write_trajectory(samples, traj, io::TrajectoryFormat::samples, {50.0});
+  io::write_trajectory(csv, traj, io::TrajectoryFormat::kCrazyflie);
+  io::write_trajectory(samples, traj, io::TrajectoryFormat::kSamples, {50.0});
   expect_bit_identical(traj, io::read_trajectory(json));
   expect_bit_identical(traj, io::read_trajectory(txt));
   expect_bit_identical(traj, io::read_trajectory(csv));
@@ -343,7 +343,7 @@ TEST(TrajectoryFiles, ReadTrajectoryPicksTheReader) {
   EXPECT_EQ(expect_input_error([&] { io::read_trajectory(temp_path("missing.json")); }).field(),
             "file");
   for (const auto& p : {json, txt, csv, samples}) fs::remove(p);
-  EXPECT_EQ(io::parse_trajectory_format("samples"), io::TrajectoryFormat::samples);
+  EXPECT_EQ(io::parse_trajectory_format("samples"), io::TrajectoryFormat::kSamples);
   EXPECT_EQ(expect_input_error([] { io::parse_trajectory_format("yaml"); }).field(), "format");
 }
 
@@ -351,7 +351,7 @@ TEST(TrajectoryFiles, AFailedWriteLeavesTheEarlierFileUntouched) {
   const fs::path out = temp_path("keep.csv");
   io::write_file_atomically(out, "earlier\n");
   EXPECT_THROW(
-      io::write_trajectory(out, random_trajectory(4, 9, 2, 3), io::TrajectoryFormat::crazyflie),
+      io::write_trajectory(out, random_trajectory(4, 9, 2, 3), io::TrajectoryFormat::kCrazyflie),
       InputError);
   std::ifstream in(out);
   std::string s;
@@ -359,5 +359,5 @@ TEST(TrajectoryFiles, AFailedWriteLeavesTheEarlierFileUntouched) {
   EXPECT_EQ(s, "earlier");
   fs::remove(out);
   EXPECT_ANY_THROW(io::write_trajectory(temp_path("no/such/dir/x.json"),
-                                        random_trajectory(3, 3, 1, 1), io::TrajectoryFormat::json));
+                                        random_trajectory(3, 3, 1, 1), io::TrajectoryFormat::kJson));
 }

@@ -19,7 +19,7 @@ namespace tr = flatflight::trajectory;
 
 namespace {
 
-const fs::path kTraj0 = fs::path(FLATFLIGHT_SHARED_DATA_DIR) / "crazyswarm-traj0.csv";
+const fs::path kTraj0 = fs::path(FLATFLIGHT_TEST_DATA_DIR) / "crazyswarm-traj0.csv";
 
 // Derivative r of axis d of piece i at local time tau, straight from the coefficients.
 double local(const PiecewisePolynomial& p, int i, int d, int r, double tau) {

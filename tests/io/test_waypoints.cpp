@@ -7,10 +7,12 @@
 
 #include "flatflight/error.hpp"
 #include "flatflight/io/waypoints.hpp"
+#include "flatflight/planning/waypoint_problem.hpp"
 #include "flatflight/trajectory/min_derivative.hpp"
 
 using flatflight::InputError;
 namespace io = flatflight::io;
+namespace planning = flatflight::planning;
 
 namespace {
 
@@ -35,7 +37,7 @@ InputError csv_error(const std::string& text) {
 
 InputError problem_error(const std::string& text, int order) {
   const auto f = io::parse_waypoints_yaml(text, "w.yaml");
-  return expect_input_error([&] { io::make_waypoint_problem(f, order); });
+  return expect_input_error([&] { planning::make_waypoint_problem(f, order); });
 }
 
 const char* const kGood =
@@ -61,10 +63,10 @@ TEST(Waypoints, YamlIsReadWithValuesAndLines) {
   ASSERT_EQ(f.waypoints.size(), 3u);
   EXPECT_EQ(f.order, 4);
   EXPECT_TRUE(f.has_times());
-  EXPECT_EQ(f.start.kind, io::BoundaryKind::rest);
+  EXPECT_EQ(f.start.kind, io::BoundaryKind::kRest);
   EXPECT_TRUE(f.start.given);
-  EXPECT_EQ(f.end.kind, io::BoundaryKind::free);
-  EXPECT_EQ(f.yaw_mode, io::YawMode::waypoints);
+  EXPECT_EQ(f.end.kind, io::BoundaryKind::kFree);
+  EXPECT_EQ(f.yaw_mode, io::YawMode::kWaypoints);
   EXPECT_EQ(f.waypoints[1].position, Eigen::Vector3d(1, 0.5, 1.5));
   EXPECT_EQ(*f.waypoints[2].time, 3.25);
   EXPECT_EQ(f.waypoints[1].line, 10);
@@ -80,7 +82,7 @@ TEST(Waypoints, YamlIsReadWithValuesAndLines) {
 
 TEST(Waypoints, ProblemFixesWhatTheFileSaysAndRestsByDefault) {
   const auto f = io::parse_waypoints_yaml(kGood, "w.yaml");
-  const auto p = io::make_waypoint_problem(f, 4);
+  const auto p = planning::make_waypoint_problem(f, 4);
   const auto& q = p.position;
   EXPECT_EQ(q.order(), 4);
   EXPECT_EQ(q.durations(), (std::vector<double>{1.5, 1.75}));
@@ -99,7 +101,7 @@ TEST(Waypoints, ProblemFixesWhatTheFileSaysAndRestsByDefault) {
   EXPECT_TRUE(q.is_fixed(1, 2, 1));
   EXPECT_EQ(q.value(1, 2, 1), -9.81);
   EXPECT_FALSE(q.is_fixed(1, 3, 0));
-  EXPECT_EQ(p.yaw_mode, io::YawMode::waypoints);
+  EXPECT_EQ(p.yaw_mode, io::YawMode::kWaypoints);
   ASSERT_EQ(p.yaw.yaw.size(), 3u);
   EXPECT_FALSE(p.yaw.yaw[1].has_value());
   EXPECT_EQ(*p.yaw.yaw[2], 3.0);
@@ -108,7 +110,7 @@ TEST(Waypoints, ProblemFixesWhatTheFileSaysAndRestsByDefault) {
 
 TEST(Waypoints, SolvedPlanPassesTheWaypointsAndHonoursTheFixedAcceleration) {
   const auto f = io::parse_waypoints_yaml(kGood, "w.yaml");
-  const auto p = io::make_waypoint_problem(f, 4);
+  const auto p = planning::make_waypoint_problem(f, 4);
   const auto s = flatflight::trajectory::solve_minimum_derivative(p.position);
   const auto& traj = s.trajectory;
   ASSERT_EQ(traj.piece_count(), 2);
@@ -127,16 +129,16 @@ TEST(Waypoints, CsvWithAndWithoutTimes) {
       io::parse_waypoints_csv("t, x, y, z, yaw\n0,0,0,1,0\n2,1,0,1,1.5\r\n4,1,1,1,3\n", "w.csv");
   ASSERT_EQ(timed.waypoints.size(), 3u);
   EXPECT_TRUE(timed.has_times());
-  EXPECT_EQ(timed.yaw_mode, io::YawMode::waypoints);
+  EXPECT_EQ(timed.yaw_mode, io::YawMode::kWaypoints);
   EXPECT_EQ(timed.waypoints[2].line, 4);
   EXPECT_EQ(*timed.waypoints[1].yaw, 1.5);
-  EXPECT_EQ(io::make_waypoint_problem(timed, 4).position.durations(),
+  EXPECT_EQ(planning::make_waypoint_problem(timed, 4).position.durations(),
             (std::vector<double>{2.0, 2.0}));
 
   const auto untimed = io::parse_waypoints_csv("z,y,x\n1,0,0\n1,0,3\n# done\n", "w.csv");
   EXPECT_FALSE(untimed.has_times());
   EXPECT_EQ(untimed.waypoints[1].position, Eigen::Vector3d(3, 0, 1));
-  EXPECT_EQ(untimed.yaw_mode, io::YawMode::none);
+  EXPECT_EQ(untimed.yaw_mode, io::YawMode::kNone);
 }
 
 TEST(Waypoints, BadYamlNamesFieldAndLine) {
@@ -205,7 +207,7 @@ TEST(Waypoints, ContradictingConstraintsNameFieldAndLine) {
   // Jerk cannot be fixed in a minimum-jerk trajectory (only derivatives below k are).
   const std::string jerk =
       "waypoints:\n  - [0, 0, 1]\n  - position: [1, 0, 1]\n    jerk: [0, 0, 1]\n  - [2, 0, 1]\n";
-  EXPECT_NO_THROW(io::make_waypoint_problem(io::parse_waypoints_yaml(jerk, "w.yaml"), 4));
+  EXPECT_NO_THROW(planning::make_waypoint_problem(io::parse_waypoints_yaml(jerk, "w.yaml"), 4));
   const auto e3 = problem_error(jerk, 3);
   EXPECT_EQ(e3.field(), "waypoints[1].jerk");
   EXPECT_EQ(e3.line(), 4);
@@ -225,7 +227,7 @@ TEST(Waypoints, ContradictingConstraintsNameFieldAndLine) {
   // Not written: the waypoint's value replaces the default rest.
   const std::string implicit =
       "waypoints:\n  - position: [0, 0, 1]\n    velocity: [1, 0, 0]\n  - [2, 0, 1]\n";
-  const auto p = io::make_waypoint_problem(io::parse_waypoints_yaml(implicit, "w.yaml"), 4);
+  const auto p = planning::make_waypoint_problem(io::parse_waypoints_yaml(implicit, "w.yaml"), 4);
   EXPECT_EQ(p.position.value(0, 1, 0), 1.0);
   EXPECT_TRUE(p.position.is_fixed(0, 2, 0));
   EXPECT_EQ(p.position.value(0, 2, 0), 0.0);
@@ -236,7 +238,7 @@ TEST(Waypoints, UntimedFilesGetAllocatedDurations) {
       "time_allocation: {max_speed: 1.0, max_acceleration: 1.0}\n"
       "waypoints:\n  - [0, 0, 1]\n  - [4, 0, 1]\n  - [4, 0.5, 1]\n",
       "w.yaml");
-  const auto p = io::make_waypoint_problem(f, 4);
+  const auto p = planning::make_waypoint_problem(f, 4);
   EXPECT_TRUE(p.durations_allocated);
   ASSERT_EQ(p.position.durations().size(), 2u);
   // Trapezoid over 4 m at 1 m/s, 1 m/s^2: 1 s up, 3 s cruise, 1 s down = 5 s; triangular
@@ -278,10 +280,3 @@ TEST(Waypoints, BadCsvNamesFieldAndLine) {
   }
 }
 
-TEST(Waypoints, OrderNames) {
-  EXPECT_EQ(io::parse_order_name("acc"), 2);
-  EXPECT_EQ(io::parse_order_name("jerk"), 3);
-  EXPECT_EQ(io::parse_order_name("snap"), 4);
-  EXPECT_EQ(expect_input_error([] { io::parse_order_name("pop"); }).field(), "order");
-  EXPECT_EQ(io::order_name(3), "jerk");
-}

@@ -11,9 +11,9 @@
 namespace flatflight::io {
 
 enum class TrajectoryFormat {
-  json,       // io/trajectory_json.hpp
-  crazyflie,  // io/crazyflie_csv.hpp
-  samples,    // io/samples_csv.hpp (write only)
+  kJson,       // io/trajectory_json.hpp
+  kCrazyflie,  // io/crazyflie_csv.hpp
+  kSamples,    // io/samples_csv.hpp (write only)
 };
 
 // "json", "crazyflie", "samples"; InputError("format") otherwise.
@@ -26,7 +26,7 @@ std::string to_string(TrajectoryFormat format);
 trajectory::PiecewisePolynomial read_trajectory(const std::filesystem::path& path);
 
 struct TrajectoryWriteOptions {
-  double sample_rate = 100.0;  // Hz, for TrajectoryFormat::samples
+  double sample_rate = 100.0;  // Hz, for TrajectoryFormat::kSamples
 };
 
 // Writes atomically (nothing partial on any error) and returns the warnings (e.g. more pieces

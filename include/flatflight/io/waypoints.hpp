@@ -1,7 +1,7 @@
 #pragma once
 // Waypoint files for planning (schema in docs/formats.md), YAML or CSV, read into a
-// WaypointFile that keeps every value's line for error messages, and turned into the
-// minimum-derivative problem (trajectory/min_derivative.hpp) by make_waypoint_problem.
+// WaypointFile that keeps every value's line for error messages. The planner turns one into
+// a minimum-derivative problem (planning/waypoint_problem.hpp).
 //
 // CSV: a header naming the columns t (optional), x, y, z and yaw (optional), in any order,
 // then one waypoint per row; t is the time the waypoint is reached (s), yaw in radians.
@@ -24,8 +24,6 @@
 #include <string_view>
 #include <vector>
 
-#include "flatflight/trajectory/min_derivative.hpp"
-#include "flatflight/trajectory/yaw.hpp"
 
 namespace flatflight::io {
 
@@ -47,20 +45,20 @@ struct Waypoint {
 };
 
 enum class BoundaryKind {
-  rest,  // derivatives 1..k-1 zero
-  free,  // left to the optimiser (unless a waypoint fixes them)
+  kRest,  // derivatives 1..k-1 zero
+  kFree,  // left to the optimiser (unless a waypoint fixes them)
 };
 
 struct Boundary {
-  BoundaryKind kind = BoundaryKind::rest;
+  BoundaryKind kind = BoundaryKind::kRest;
   bool given = false;  // written in the file (then waypoint values must agree with it)
   int line = 0;
 };
 
 enum class YawMode {
-  none,         // position only (3-dimensional trajectory)
-  waypoints,    // yaw fixed where a waypoint gives one, free elsewhere
-  face_travel,  // yaw along the direction of horizontal travel
+  kNone,        // position only (3-dimensional trajectory)
+  kWaypoints,   // yaw fixed where a waypoint gives one, free elsewhere
+  kFaceTravel,  // yaw along the direction of horizontal travel
 };
 
 struct WaypointFile {
@@ -70,16 +68,12 @@ struct WaypointFile {
   int order_line = 0;
   Boundary start, end;
   std::optional<double> max_speed, max_acceleration;  // for time allocation
-  YawMode yaw_mode = YawMode::none;
+  YawMode yaw_mode = YawMode::kNone;
   std::optional<int> yaw_order;  // 2 or 3
   int yaw_line = 0;
 
   bool has_times() const { return !waypoints.empty() && waypoints.front().time.has_value(); }
 };
-
-// "acc" (2), "jerk" (3), "snap" (4); InputError(field) otherwise.
-int parse_order_name(const std::string& name, const std::string& field = "order");
-std::string order_name(int order);
 
 // Both throw InputError naming the field, the source and the line: empty or non-UTF-8 text,
 // syntax errors, unknown keys or columns, wrong types, NaN/inf, fewer than 2 waypoints,
@@ -90,23 +84,13 @@ WaypointFile parse_waypoints_csv(std::string_view text, const std::string& sourc
 // ".csv" is CSV, anything else YAML.
 WaypointFile read_waypoints(const std::filesystem::path& path);
 
-inline constexpr double kDefaultMaxSpeed = 2.0;         // m/s, time allocation
-inline constexpr double kDefaultMaxAcceleration = 2.0;  // m/s^2, time allocation
+// The file's key for derivative r of a waypoint: "position", "velocity", "acceleration",
+// "jerk" (r = 0..3), for field names in messages.
+const char* derivative_key(int derivative);
 
-struct WaypointProblem {
-  trajectory::MinimumDerivativeProblem position;  // 3 axes
-  YawMode yaw_mode = YawMode::none;
-  trajectory::YawProblem yaw;  // when yaw_mode == waypoints (durations filled in)
-  int yaw_order = 3;
-  bool durations_allocated = false;  // true: from trapezoidal_durations, not the file
-};
-
-// The problem for `order` (2, 3, 4): durations from the times, or else from the trapezoidal
-// heuristic; positions fixed at every waypoint; boundary derivatives 1..k-1 zero at a rest
-// end; waypoint derivatives fixed per axis. Throws InputError with the file and line on
-// contradictions: a derivative at or above the order fixed (a minimum-acceleration
-// trajectory can fix position and velocity only), a value at an end that disagrees with a
-// boundary written as rest.
-WaypointProblem make_waypoint_problem(const WaypointFile& file, int order);
+// The checks both readers apply (at least 2 waypoints, times on all or none and
+// increasing, no repeated waypoint without times, no yaw with yaw mode face_travel), for a
+// WaypointFile built in code; InputError naming the field, the source and the line.
+void validate(const WaypointFile& file);
 
 }  // namespace flatflight::io

@@ -128,7 +128,7 @@ class PiecewisePolynomial {
   static PiecewisePolynomial stack(const PiecewisePolynomial& a, const PiecewisePolynomial& b);
 
  private:
-  friend struct PiecewisePolynomialAccess;
+  friend struct PiecewisePolynomialAccess;  // the solvers' in-place access (src/trajectory)
 
   void evaluate_piece(int piece, double tau, int derivative, double* out) const;
   void require_nonempty() const;
@@ -138,17 +138,6 @@ class PiecewisePolynomial {
   std::vector<double> durations_;
   std::vector<double> breakpoints_;
   std::vector<double, detail::DefaultInitAllocator<double>> coefficients_;
-};
-
-// Library-internal: lets the solvers fill a trajectory in place without a second validation
-// pass over their own (already finite, positive) output. Not for users.
-struct PiecewisePolynomialAccess {
-  // A trajectory with the given shape, durations copied, breakpoints computed, coefficients
-  // uninitialised (the caller writes every one).
-  static PiecewisePolynomial make(int dimension, int degree, std::span<const double> durations);
-  static double* coefficients(PiecewisePolynomial& p) { return p.coefficients_.data(); }
-  // Replaces the durations (same count) and recomputes the breakpoints.
-  static void set_durations(PiecewisePolynomial& p, std::span<const double> durations);
 };
 
 }  // namespace flatflight::trajectory

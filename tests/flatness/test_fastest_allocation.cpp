@@ -56,7 +56,7 @@ TEST(FastestAllocation, MinimumSnapThroughWaypointsWithinTheCrazyfliesLimits) {
 TEST(CrazyswarmTrajectory, CheckedAgainstTheCrazyfliePreset) {
   const model::Vehicle vehicle = model::preset("crazyflie");
   const trajectory::PiecewisePolynomial traj =
-      io::read_trajectory(std::string(FLATFLIGHT_SHARED_DATA_DIR) + "/crazyswarm-traj0.csv");
+      io::read_trajectory(std::string(FLATFLIGHT_TEST_DATA_DIR) + "/crazyswarm-traj0.csv");
   ASSERT_EQ(traj.piece_count(), 32);
   FeasibilityOptions options;
   options.stop_at_first = false;
