@@ -22,15 +22,15 @@ void BM_GeometricController(benchmark::State& state) {
   s.omega_B = Eigen::Vector3d(1.0, -2.0, 0.5);
   s.position = Eigen::Vector3d(0.1, 0.2, -0.1);
   control::Reference r;
-  r.position = Eigen::Vector3d(1.0, 0.0, 0.5);
-  r.velocity = Eigen::Vector3d(0.5, 1.0, 0.0);
-  r.acceleration = Eigen::Vector3d(2.0, -1.0, 0.3);
-  r.jerk = Eigen::Vector3d(1.0, 2.0, -0.5);
-  r.snap = Eigen::Vector3d(-3.0, 1.0, 0.2);
-  r.yaw = 0.4;
-  r.yaw_rate = 0.2;
+  r.flat.position = Eigen::Vector3d(1.0, 0.0, 0.5);
+  r.flat.velocity = Eigen::Vector3d(0.5, 1.0, 0.0);
+  r.flat.acceleration = Eigen::Vector3d(2.0, -1.0, 0.3);
+  r.flat.jerk = Eigen::Vector3d(1.0, 2.0, -0.5);
+  r.flat.snap = Eigen::Vector3d(-3.0, 1.0, 0.2);
+  r.flat.yaw = 0.4;
+  r.flat.yaw_rate = 0.2;
   if (state.range(0) == 1) {
-    const control::ReferenceAttitude ra = control::reference_attitude(r, v.gravity());
+    const control::FeedForwardRates ra = control::feed_forward_rates(r, v.gravity());
     r.has_body_rates = true;
     r.omega_des = ra.omega;
     r.omega_dot_des = ra.omega_dot;
@@ -50,9 +50,7 @@ BENCHMARK(BM_GeometricController)->Arg(0)->Arg(1);
 void BM_MonteCarloTrials(benchmark::State& state) {
   const model::Vehicle v = model::preset("hummingbird");
   const control::GeometricController ctl(v);
-  const sim::BasinController law = [&](const model::State& s, const control::Reference& r) {
-    return ctl.compute(s, r);
-  };
+  const control::AnyController law = ctl;
   sim::MonteCarloOptions o;
   o.trials = 64;
   o.threads = 0;  // all cores

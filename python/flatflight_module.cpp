@@ -17,7 +17,8 @@
 #include "flatflight/math/so3.hpp"
 #include "flatflight/model/presets.hpp"
 #include "flatflight/sim/simulator.hpp"
-#include "flatflight/sim/tracking.hpp"
+#include "flatflight/planning/waypoint_problem.hpp"
+#include "flatflight/sim/flight.hpp"
 #include "flatflight/trajectory/min_derivative.hpp"
 
 namespace py = pybind11;
@@ -206,8 +207,8 @@ PYBIND11_MODULE(flatflight, m) {
         s.rotor_speeds = rotor_vector(rotor_speeds, v, "rotor_speeds");
         s.velocity = initial_velocity;
         s.omega_B = initial_omega;
-        std::vector<sim::Agent> agents{
-            sim::Agent{v, s, sim::hold_rotor_speeds(s.rotor_speeds), 1.0 / physics_dt, {}, {}, {}}};
+        const std::vector<sim::Agent> agents{
+            sim::open_loop_agent(v, s, s.rotor_speeds, 1.0 / physics_dt)};
         sim::Options o;
         o.duration = duration;
         o.physics_dt = physics_dt;
@@ -223,7 +224,7 @@ PYBIND11_MODULE(flatflight, m) {
         return d;
       },
       py::arg("vehicle"), py::arg("rotor_speeds"), py::arg("duration"),
-      py::arg("physics_dt") = 1e-4, py::arg("log_rate") = 100.0,
+      py::arg("physics_dt") = 1e-4, py::arg("log_rate") = sim::kDefaultLogRate,
       py::arg("initial_velocity") = Eigen::Vector3d::Zero().eval(),
       py::arg("initial_omega") = Eigen::Vector3d::Zero().eval(),
       "Rotor speeds held from t = 0, the vehicle level at the origin: a dict of arrays.");
@@ -255,7 +256,7 @@ PYBIND11_MODULE(flatflight, m) {
         }
         return py::make_tuple(s.trajectory, s.cost);
       },
-      py::arg("waypoints"), py::arg("durations"), py::arg("order") = 4,
+      py::arg("waypoints"), py::arg("durations"), py::arg("order") = planning::kDefaultOrder,
       "Rest-to-rest minimum-derivative trajectory (order 2 acc, 3 jerk, 4 snap) through "
       "waypoints (one per row): (Trajectory, cost J = sum of int |d^k p|^2).");
 
@@ -294,43 +295,41 @@ PYBIND11_MODULE(flatflight, m) {
       },
       py::arg("vehicle"), py::arg("trajectory"));
 
+  const sim::FlightSettings defaults;
   m.def(
       "track",
       [](const model::Vehicle& v, const trajectory::PiecewisePolynomial& t,
          const std::string& controller, bool feed_forward, bool motor_lag_compensation,
          double control_rate, double physics_dt, double log_rate, double settle) {
-        sim::TrackingOptions o;
-        if (controller == "geometric") {
-          o.controller = sim::TrackingController::kGeometric;
-        } else if (controller == "hover") {
-          o.controller = sim::TrackingController::kHover;
-        } else {
-          throw InputError("controller", "expected 'geometric' or 'hover', got '" + controller + "'");
-        }
+        sim::FlightSettings o;
+        o.controller = sim::controller_kind_from_name(controller);
         o.geometric_options.feed_forward = feed_forward;
         o.motor_lag_compensation = motor_lag_compensation;
         o.control_rate = control_rate;
         o.physics_dt = physics_dt;
         o.log_rate = log_rate;
         o.settle = settle;
-        sim::TrackingResult r;
+        sim::FlightResult r;
         {
           py::gil_scoped_release release;
-          r = sim::track_trajectory(v, t, o);
+          r = sim::fly(v, t, o);
         }
-        py::dict d = log_dict(r.simulation.logs[0]);
-        d["rms_position_error"] = r.rms_position_error;
-        d["max_position_error"] = r.max_position_error;
-        d["final_position_error"] = r.final_position_error;
-        d["max_tilt"] = r.max_tilt;
+        py::dict d = log_dict(r.log());
+        d["rms_position_error"] = r.metrics.rms_position_error;
+        d["max_position_error"] = r.metrics.max_position_error;
+        d["final_position_error"] = r.metrics.final_position_error;
+        d["max_tilt"] = r.metrics.max_tilt;
+        d["feasible"] = r.feasibility.feasible;
         d["diverged"] = r.simulation.diverged;
         d["message"] = r.simulation.message;
         return d;
       },
-      py::arg("vehicle"), py::arg("trajectory"), py::arg("controller") = "geometric",
-      py::arg("feed_forward") = true, py::arg("motor_lag_compensation") = false,
-      py::arg("control_rate") = 500.0, py::arg("physics_dt") = 5e-4, py::arg("log_rate") = 100.0,
-      py::arg("settle") = 1.0,
+      py::arg("vehicle"), py::arg("trajectory"),
+      py::arg("controller") = std::string(sim::to_string(defaults.controller)),
+      py::arg("feed_forward") = defaults.geometric_options.feed_forward,
+      py::arg("motor_lag_compensation") = defaults.motor_lag_compensation,
+      py::arg("control_rate") = defaults.control_rate, py::arg("physics_dt") = defaults.physics_dt,
+      py::arg("log_rate") = defaults.log_rate, py::arg("settle") = defaults.settle,
       "Fly a trajectory in the simulator under the geometric (or hover) controller with the "
       "flatness feed-forward: the log as a dict of arrays plus error statistics.");
 }

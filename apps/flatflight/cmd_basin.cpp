@@ -116,14 +116,10 @@ int cmd_basin(const Arguments& argv) {
   hover_gains.angle /= scale;
   hover_gains.velocity /= std::sqrt(scale);
   hover_gains.rate /= std::sqrt(scale);
-  const control::GeometricController geo(vehicle, gains);
-  const control::HoverController hov(vehicle, hover_gains);
-  sim::BasinController law;
-  if (controller_name == "geometric") {
-    law = [&](const model::State& s, const control::Reference& r) { return geo.compute(s, r); };
-  } else {
-    law = [&](const model::State& s, const control::Reference& r) { return hov.compute(s, r); };
-  }
+  const control::AnyController law =
+      controller_name == "geometric"
+          ? control::AnyController(control::GeometricController(vehicle, gains))
+          : control::AnyController(control::HoverController(vehicle, hover_gains));
   const auto initial = sim::sample_initial_conditions(o);
   const auto outcomes = sim::run_trials(vehicle, law, initial, gains, o);
   const sim::BasinCounts n = sim::count(outcomes);

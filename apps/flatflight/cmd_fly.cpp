@@ -1,40 +1,26 @@
 // flatflight fly: the main job. Plan a minimum-snap trajectory through waypoints (or load
 // one), check it against the vehicle's limits through the flatness map, and fly it in the
-// simulator under the geometric controller fed the flatness feed-forward.
-#include <cmath>
+// simulator under the geometric controller fed the flatness feed-forward. The work is the
+// library's (planning::plan_waypoints, sim::fly, io::write_flight); this file parses options
+// into sim::FlightSettings and prints.
 #include <cstdio>
 #include <filesystem>
+#include <numbers>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "args.hpp"
 #include "commands.hpp"
-#include "flatflight/flatness/feasibility.hpp"
-#include "flatflight/io/atomic_file.hpp"
-#include "flatflight/io/log_csv.hpp"
+#include "flatflight/error.hpp"
+#include "flatflight/io/flight_files.hpp"
 #include "flatflight/io/trajectory_files.hpp"
+#include "flatflight/io/waypoints.hpp"
 #include "flatflight/model/presets.hpp"
-#include "flatflight/sim/tracking.hpp"
-#include "flatflight/trajectory/refit.hpp"
 #include "flatflight/planning/waypoint_problem.hpp"
+#include "flatflight/sim/flight.hpp"
 #include "flatflight/trajectory/derivative_order.hpp"
 
 namespace flatflight::cli {
 namespace {
-
-const std::vector<OptionSpec> kSpecs = {
-    {"trajectory", true, "--trajectory FILE     fly a trajectory file (JSON or Crazyflie CSV) instead of WAYPOINTS"},
-    {"vehicle", true, "--vehicle PRESET      crazyflie (default), hummingbird, plus, pico"},
-    {"controller", true, "--controller NAME     geometric (default) or hover (the linear baseline)"},
-    {"no-feed-forward", false, "--no-feed-forward     geometric: drop the omega_des, omega_dot_des feed-forward"},
-    {"motor-lag-compensation", false, "--motor-lag-compensation  command w_des + tau dw_des/dt"},
-    {"control-rate", true, "--control-rate HZ     controller rate (default 500)"},
-    {"physics-dt", true, "--physics-dt S        physics step (default 5e-4)"},
-    {"log-rate", true, "--log-rate HZ         log rate (default 100)"},
-    {"settle", true, "--settle S            keep flying this long after the trajectory ends (default 1)"},
-    {"out", true, "--out DIR             output folder (created; files replaced atomically)"},
-};
 
 std::string g(double v) {
   char buf[40];
@@ -42,19 +28,65 @@ std::string g(double v) {
   return buf;
 }
 
+// The help text states the library's defaults (sim::FlightSettings).
+std::vector<OptionSpec> specs() {
+  const sim::FlightSettings d;
+  return {
+      {"trajectory", true,
+       "--trajectory FILE     fly a trajectory file (JSON or Crazyflie CSV) instead of WAYPOINTS"},
+      {"vehicle", true, "--vehicle PRESET      crazyflie (default), hummingbird, plus, pico"},
+      {"controller", true,
+       "--controller NAME     geometric (default) or hover (the linear baseline)"},
+      {"no-feed-forward", false,
+       "--no-feed-forward     geometric: drop the omega_des, omega_dot_des feed-forward"},
+      {"motor-lag-compensation", false, "--motor-lag-compensation  command w_des + tau dw_des/dt"},
+      {"control-rate", true,
+       "--control-rate HZ     controller rate (default " + g(d.control_rate) + ")"},
+      {"physics-dt", true, "--physics-dt S        physics step (default " + g(d.physics_dt) + ")"},
+      {"log-rate", true, "--log-rate HZ         log rate (default " + g(d.log_rate) + ")"},
+      {"settle", true,
+       "--settle S            keep flying this long after the trajectory ends (default " +
+           g(d.settle) + ")"},
+      {"out", true, "--out DIR             output folder (created; files replaced atomically)"},
+  };
+}
+
+sim::FlightSettings settings_from(const Args& args) {
+  sim::FlightSettings s;
+  try {
+    s.controller =
+        sim::controller_kind_from_name(args.string_or("controller", sim::to_string(s.controller)));
+  } catch (const InputError& e) {
+    throw UsageError("--controller: " + e.message());
+  }
+  s.geometric_options.feed_forward = !args.has("no-feed-forward");
+  s.motor_lag_compensation = args.has("motor-lag-compensation");
+  s.control_rate = args.number_or("control-rate", s.control_rate);
+  s.physics_dt = args.number_or("physics-dt", s.physics_dt);
+  s.log_rate = args.number_or("log-rate", s.log_rate);
+  s.settle = args.number_or("settle", s.settle);
+  if (!(s.control_rate > 0.0)) throw UsageError("--control-rate: must be positive");
+  if (!(s.physics_dt > 0.0)) throw UsageError("--physics-dt: must be positive");
+  if (!(s.log_rate >= 0.0)) throw UsageError("--log-rate: must not be negative");
+  if (!(s.settle >= 0.0)) throw UsageError("--settle: must not be negative");
+  return s;
+}
+
 }  // namespace
 
 int cmd_fly(const Arguments& argv) {
+  const std::vector<OptionSpec> kSpecs = specs();
   const Args args(argv, kSpecs);
   if (args.help_requested()) {
-    std::printf("%s", format_help("flatflight fly (WAYPOINTS | --trajectory FILE) --out DIR [options]",
-                                  "Plans a minimum-snap trajectory through WAYPOINTS (YAML or CSV, "
-                                  "see flatflight plan --help), checks it against the vehicle's "
-                                  "limits through the flatness map, and flies it in the simulator "
-                                  "under the geometric controller with the flatness feed-forward.\n"
-                                  "Writes DIR/trajectory.json, DIR/log.csv and DIR/summary.json.",
-                                  kSpecs)
-                          .c_str());
+    std::printf("%s",
+                format_help("flatflight fly (WAYPOINTS | --trajectory FILE) --out DIR [options]",
+                            "Plans a minimum-snap trajectory through WAYPOINTS (YAML or CSV, "
+                            "see flatflight plan --help), checks it against the vehicle's "
+                            "limits through the flatness map, and flies it in the simulator "
+                            "under the geometric controller with the flatness feed-forward.\n"
+                            "Writes DIR/trajectory.json, DIR/log.csv and DIR/summary.json.",
+                            kSpecs)
+                    .c_str());
     return 0;
   }
   const bool from_file = args.has("trajectory");
@@ -63,18 +95,7 @@ int cmd_fly(const Arguments& argv) {
   }
   const std::filesystem::path out_dir = args.string("out");
   const model::Vehicle vehicle = model::preset(args.string_or("vehicle", "crazyflie"));
-  const std::string controller_name = args.string_or("controller", "geometric");
-  if (controller_name != "geometric" && controller_name != "hover") {
-    throw UsageError("--controller: expected geometric or hover, got '" + controller_name + "'");
-  }
-  const double control_rate = args.number_or("control-rate", 500.0);
-  const double physics_dt = args.number_or("physics-dt", 5e-4);
-  const double log_rate = args.number_or("log-rate", 100.0);
-  const double settle = args.number_or("settle", 1.0);
-  if (!(control_rate > 0.0)) throw UsageError("--control-rate: must be positive");
-  if (!(physics_dt > 0.0)) throw UsageError("--physics-dt: must be positive");
-  if (!(log_rate >= 0.0)) throw UsageError("--log-rate: must not be negative");
-  if (!(settle >= 0.0)) throw UsageError("--settle: must not be negative");
+  const sim::FlightSettings settings = settings_from(args);
 
   // 1. The trajectory.
   trajectory::PiecewisePolynomial traj;
@@ -91,70 +112,31 @@ int cmd_fly(const Arguments& argv) {
                 file.waypoints.size(), source.c_str(), trajectory::order_words(plan.order).c_str(),
                 traj.piece_count(), g(traj.total_duration()).c_str(), g(plan.cost).c_str());
   }
-  const auto max_speed = trajectory::max_norm(traj, 1, 0, 3, 1e-9);
-  const auto max_accel = trajectory::max_norm(traj, 2, 0, 3, 1e-9);
-  std::printf("trajectory: max speed %s m/s, max acceleration %s m/s^2\n",
-              g(max_speed.value).c_str(), g(max_accel.value).c_str());
 
-  // 2. Feasibility through the flatness map.
-  const flatness::FeasibilityReport feasibility = flatness::check_feasibility(traj, vehicle);
+  // 2. and 3. Feasibility through the flatness map, then the flight.
+  const sim::FlightResult flight = sim::fly(vehicle, traj, settings);
+  const sim::FlightMetrics& m = flight.metrics;
+  const flatness::FeasibilityReport& feasibility = flight.feasibility;
+  std::printf("trajectory: max speed %s m/s, max acceleration %s m/s^2\n", g(m.max_speed).c_str(),
+              g(m.max_acceleration).c_str());
   std::printf("feasibility (%s): %s\n", vehicle.name().c_str(),
               feasibility.feasible ? "within every rotor, rate, tilt and speed limit"
                                    : feasibility.describe().c_str());
 
-  // 3. Fly it.
-  sim::TrackingOptions options;
-  options.controller =
-      controller_name == "geometric" ? sim::TrackingController::kGeometric : sim::TrackingController::kHover;
-  options.geometric_options.feed_forward = !args.has("no-feed-forward");
-  options.motor_lag_compensation = args.has("motor-lag-compensation");
-  options.control_rate = control_rate;
-  options.physics_dt = physics_dt;
-  options.log_rate = log_rate;
-  options.settle = settle;
-  const sim::TrackingResult flight = sim::track_trajectory(vehicle, traj, options);
-  const sim::Result& result = flight.simulation;
-  const sim::Log& log = result.logs[0];
-  const double T = traj.total_duration();
-
-  std::filesystem::create_directories(out_dir);
-  io::write_trajectory(out_dir / "trajectory.json", traj, io::TrajectoryFormat::kJson);
-  io::write_log_csv(out_dir / "log.csv", log);
-  nlohmann::json summary = {
-      {"source", source},
-      {"vehicle", vehicle.name()},
-      {"controller", controller_name},
-      {"feed_forward", options.geometric_options.feed_forward},
-      {"motor_lag_compensation", options.motor_lag_compensation},
-      {"pieces", traj.piece_count()},
-      {"duration_s", T},
-      {"max_speed_mps", max_speed.value},
-      {"max_acceleration_mps2", max_accel.value},
-      {"feasible", feasibility.feasible},
-      {"feasibility", feasibility.describe()},
-      {"rms_position_error_m", flight.rms_position_error},
-      {"max_position_error_m", flight.max_position_error},
-      {"max_position_error_time_s", flight.max_position_error_time},
-      {"final_position_error_m", flight.final_position_error},
-      {"max_tilt_rad", flight.max_tilt},
-      {"diverged", result.diverged},
-      {"message", result.message},
-  };
-  io::write_file_atomically(out_dir / "summary.json", summary.dump(2) + "\n");
-
-  std::printf("flight (%s controller%s, %g Hz control, %g s physics step): RMS position error "
-              "%s m, max %s m at t = %s s, final %s m, max tilt %s deg\n",
-              controller_name.c_str(),
-              controller_name == "geometric" && options.geometric_options.feed_forward
-                  ? " + flatness feed-forward"
-                  : "",
-              control_rate, physics_dt, g(flight.rms_position_error).c_str(),
-              g(flight.max_position_error).c_str(), g(flight.max_position_error_time).c_str(),
-              g(flight.final_position_error).c_str(), g(flight.max_tilt * 180.0 / M_PI).c_str());
+  io::write_flight(out_dir, flight, source);
+  const bool geometric = settings.controller == sim::ControllerKind::kGeometric;
+  std::printf(
+      "flight (%s controller%s, %g Hz control, %g s physics step): RMS position error "
+      "%s m, max %s m at t = %s s, final %s m, max tilt %s deg\n",
+      sim::to_string(settings.controller),
+      geometric && settings.geometric_options.feed_forward ? " + flatness feed-forward" : "",
+      settings.control_rate, settings.physics_dt, g(m.rms_position_error).c_str(),
+      g(m.max_position_error).c_str(), g(m.max_position_error_time).c_str(),
+      g(m.final_position_error).c_str(), g(m.max_tilt * 180.0 / std::numbers::pi).c_str());
   std::printf("outputs: %s/{trajectory.json, log.csv, summary.json}\n", out_dir.string().c_str());
-  if (result.diverged) {
+  if (flight.diverged()) {
     std::fprintf(stderr, "flatflight fly: error: %s (outputs kept up to then)\n",
-                 result.message.c_str());
+                 flight.simulation.message.c_str());
     return 1;
   }
   if (!feasibility.feasible) {

@@ -88,9 +88,7 @@ int cmd_sim(const Arguments& argv) {
   initial.velocity = vector3(args, "initial-velocity");
   initial.omega_B = vector3(args, "initial-omega");
   initial.rotor_speeds = w;
-  std::vector<sim::Agent> agents;
-  agents.push_back(sim::Agent{vehicle, initial, sim::hold_rotor_speeds(w),
-                              1.0 / physics_dt, {}, {}, {}});
+  const std::vector<sim::Agent> agents{sim::open_loop_agent(vehicle, initial, w, 1.0 / physics_dt)};
   sim::Options options;
   options.duration = duration;
   options.physics_dt = physics_dt;
@@ -106,8 +104,8 @@ int cmd_sim(const Arguments& argv) {
               s.position.z());
   std::printf("  final velocity  [%.6g, %.6g, %.6g] m/s\n", s.velocity.x(), s.velocity.y(),
               s.velocity.z());
-  std::printf("  final attitude  %.6g rad from level, body rates [%.6g, %.6g, %.6g] rad/s\n",
-              angle, s.omega_B.x(), s.omega_B.y(), s.omega_B.z());
+  std::printf("  final attitude  %.6g rad from level, body rates [%.6g, %.6g, %.6g] rad/s\n", angle,
+              s.omega_B.x(), s.omega_B.y(), s.omega_B.z());
   std::printf("  log: %s (%zu samples)\n", out.c_str(), result.logs[0].samples.size());
   if (result.diverged) {
     std::fprintf(stderr, "flatflight sim: error: %s (log kept up to then)\n",

@@ -19,7 +19,7 @@ model::Command AttitudeController::compute(const model::State& state, const Refe
     R_des = ref.attitude;
     thrust = ref.thrust;
   } else {
-    R_des = math::rotation_from_euler_zxy({0.0, 0.0, ref.yaw});
+    R_des = math::rotation_from_euler_zxy({0.0, 0.0, ref.flat.yaw});
     thrust = hover_thrust_;
   }
   const Vector3d omega_des = ref.has_body_rates ? ref.omega_des : Vector3d::Zero();

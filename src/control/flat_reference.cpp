@@ -4,23 +4,8 @@
 
 namespace flatflight::control {
 
-namespace {
-Reference flat_outputs_only(const flatness::FlatOutput& f) {
-  Reference r;
-  r.position = f.position;
-  r.velocity = f.velocity;
-  r.acceleration = f.acceleration;
-  r.jerk = f.jerk;
-  r.snap = f.snap;
-  r.yaw = f.yaw;
-  r.yaw_rate = f.yaw_rate;
-  r.yaw_acceleration = f.yaw_acceleration;
-  return r;
-}
-}  // namespace
-
 Reference reference_from_flat_state(const flatness::FlatState& s) {
-  Reference r = flat_outputs_only(s.flat);
+  Reference r = Reference::from_flat(s.flat);
   r.has_body_rates = true;
   r.omega_des = s.omega_B;
   r.omega_dot_des = s.omega_dot_B;
@@ -35,7 +20,7 @@ Reference reference_at(const trajectory::PiecewisePolynomial& trajectory, double
   const flatness::FlatOutput f = flatness::sample_flat_output(trajectory, t);
   flatness::FlatState s;
   if (flatness::flat_state(f, vehicle, s) != flatness::Singularity::kNone) {
-    return flat_outputs_only(f);
+    return Reference::from_flat(f);
   }
   return reference_from_flat_state(s);
 }

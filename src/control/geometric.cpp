@@ -10,90 +10,27 @@ namespace flatflight::control {
 
 namespace {
 
-DesiredAttitude desired_attitude_cs(const Vector3d& force, double cy, double sy,
-                                    const Vector3d& current_b3, double free_fall_threshold) {
-  DesiredAttitude out;
-  const double norm = force.norm();
-  Vector3d b3;
-  if (!(norm >= free_fall_threshold) || norm == 0.0) {
-    out.free_fall = true;
-    const double n3 = current_b3.norm();
-    b3 = n3 > 0.0 ? Vector3d(current_b3 / n3) : Vector3d::UnitZ();
-  } else {
-    b3 = force / norm;
-  }
-  const Vector3d c(cy, sy, 0.0);
-  const Vector3d b3_x_c = b3.cross(c);
-  const double s = b3_x_c.norm();
-  Vector3d b2;
-  if (s < kHeadingSingular) {
-    // The limit of b3 x c / |b3 x c| as b3 tilts towards c from above: y_c, made normal to b3.
-    out.heading_singular = true;
-    const Vector3d y_c(-sy, cy, 0.0);
-    b2 = (y_c - y_c.dot(b3) * b3).normalized();
-  } else {
-    b2 = b3_x_c / s;
-  }
-  out.R_des.col(0) = b2.cross(b3);
-  out.R_des.col(1) = b2;
-  out.R_des.col(2) = b3;
-  return out;
+// The yaw motion alone, for a reference whose attitude is undefined.
+FeedForwardRates yaw_motion(const flatness::FlatOutput& f, flatness::Singularity kind) {
+  return {Vector3d(0.0, 0.0, f.yaw_rate), Vector3d(0.0, 0.0, f.yaw_acceleration), kind};
 }
 
-ReferenceAttitude reference_attitude_cs(const Reference& ref, double gravity, double cy,
-                                        double sy) {
-  ReferenceAttitude out;
-  const Vector3d t = ref.acceleration + Vector3d(0.0, 0.0, gravity);
-  out.attitude = desired_attitude_cs(t, cy, sy, Vector3d::UnitZ(), kFreeFallThrust * gravity);
-  if (out.attitude.free_fall) {
-    // The attitude is undefined in free fall; so are its rates. Hold the yaw motion only.
-    out.omega = Vector3d(0.0, 0.0, ref.yaw_rate);
-    out.omega_dot = Vector3d(0.0, 0.0, ref.yaw_acceleration);
-    return out;
-  }
-  const Matrix3d& R = out.attitude.R_des;
-  const Vector3d b1 = R.col(0), b2 = R.col(1), b3 = R.col(2);
-  const double n = t.norm();
-  const Vector3d& j = ref.jerk;
-  const Vector3d& s = ref.snap;
-  // b3' = h = (j - (b3.j) b3)/|t| = q b1 - p b2  (math.md, with m/u1 = 1/|t|)
-  const Vector3d h = (j - b3.dot(j) * b3) / n;
-  const double p = -h.dot(b2);
-  const double q = h.dot(b1);
-  const Vector3d c(cy, sy, 0.0), y_c(-sy, cy, 0.0);
-  const Vector3d c_dot = ref.yaw_rate * y_c;
-  const Vector3d c_ddot = ref.yaw_acceleration * y_c - ref.yaw_rate * ref.yaw_rate * c;
-  const double b1c = b1.dot(c);
-  if (out.attitude.heading_singular || std::abs(b1c) < kHeadingSingular) {
-    out.omega = Vector3d(p, q, ref.yaw_rate);
-    out.omega_dot = Vector3d(0.0, 0.0, ref.yaw_acceleration);
-    return out;
-  }
-  // b2 . c = 0 for all t; with b2' = -r b1 + p b3 this gives r exactly.
-  const double r = (p * b3.dot(c) + b2.dot(c_dot)) / b1c;
-  const Vector3d b1_dot = r * b2 - q * b3;
-  const Vector3d b2_dot = -r * b1 + p * b3;
-  const Vector3d b3_dot = h;
-  const Vector3d h_dot = (s - (h.dot(j) + b3.dot(s)) * b3 - 2.0 * b3.dot(j) * h) / n;
-  const double p_dot = -h_dot.dot(b2) - h.dot(b2_dot);
-  const double q_dot = h_dot.dot(b1) + h.dot(b1_dot);
-  const double r_dot = (p_dot * b3.dot(c) + p * (b3_dot.dot(c) + b3.dot(c_dot)) +
-                        b2_dot.dot(c_dot) + b2.dot(c_ddot) - r * (b1_dot.dot(c) + b1.dot(c_dot))) /
-                       b1c;
-  out.omega = Vector3d(p, q, r);
-  out.omega_dot = Vector3d(p_dot, q_dot, r_dot);
-  return out;
+FeedForwardRates rates_from_flat(const flatness::FlatOutput& f, double gravity,
+                                 const flatness::Heading& heading,
+                                 const flatness::SingularityTolerance& tolerance) {
+  flatness::FlatAttitude a;
+  const flatness::Singularity kind =
+      flatness::attitude_from_flat(f, gravity, heading, a, tolerance);
+  if (kind != flatness::Singularity::kNone) return yaw_motion(f, kind);
+  return {a.omega_B, a.omega_dot_B, kind};
 }
 
 }  // namespace
 
-DesiredAttitude desired_attitude(const Vector3d& force, double yaw, const Vector3d& current_b3,
-                                 double free_fall_threshold) {
-  return desired_attitude_cs(force, std::cos(yaw), std::sin(yaw), current_b3, free_fall_threshold);
-}
-
-ReferenceAttitude reference_attitude(const Reference& ref, double gravity) {
-  return reference_attitude_cs(ref, gravity, std::cos(ref.yaw), std::sin(ref.yaw));
+FeedForwardRates feed_forward_rates(const Reference& ref, double gravity,
+                                    const flatness::SingularityTolerance& tolerance) {
+  if (ref.has_body_rates) return {ref.omega_des, ref.omega_dot_des, flatness::Singularity::kNone};
+  return rates_from_flat(ref.flat, gravity, flatness::Heading(ref.flat.yaw), tolerance);
 }
 
 Vector3d attitude_error(const Matrix3d& R, const Matrix3d& R_des, AttitudeErrorForm form) {
@@ -177,27 +114,30 @@ GeometricController::GeometricController(const model::Vehicle& vehicle, const Ge
 GeometricOutput GeometricController::evaluate(const model::State& state,
                                               const Reference& ref) const {
   GeometricOutput out;
-  // [Lee10] eq. 12 / math.md: PD with acceleration feed-forward and gravity.
-  const Vector3d acc_des = ref.acceleration +
-                           gains_.velocity.cwiseProduct(ref.velocity - state.velocity) +
-                           gains_.position.cwiseProduct(ref.position - state.position);
+  const flatness::FlatOutput& f = ref.flat;
+  // [Lee10] eq. 12: PD with acceleration feed-forward and gravity.
+  const Vector3d acc_des = f.acceleration +
+                           gains_.velocity.cwiseProduct(f.velocity - state.velocity) +
+                           gains_.position.cwiseProduct(f.position - state.position);
   out.force_des = mass_ * (acc_des + Vector3d(0.0, 0.0, gravity_));
   const Vector3d b3 = state.R_WB.col(2);
   double u1 = std::max(out.force_des.dot(b3), options_.min_thrust_ratio * mass_ * gravity_);
-  const double cy = std::cos(ref.yaw), sy = std::sin(ref.yaw);
-  const DesiredAttitude da =
-      desired_attitude_cs(out.force_des, cy, sy, b3, kFreeFallThrust * mass_ * gravity_);
-  out.R_des = da.R_des;
-  out.free_fall = da.free_fall;
-  out.heading_singular = da.heading_singular;
+  const flatness::Heading heading(f.yaw);
+  // The force is m t: the thrust tolerance scales with it.
+  flatness::SingularityTolerance force_tolerance = options_.singularity;
+  force_tolerance.thrust *= mass_;
+  const flatness::Singularity kind =
+      flatness::body_frame_or_limit(out.force_des, heading, b3, out.R_des, force_tolerance);
+  out.free_fall = kind == flatness::Singularity::kFreeFall;
+  out.heading_singular = kind == flatness::Singularity::kThrustParallelToHeading;
   if (ref.has_body_rates) {
     out.omega_des = ref.omega_des;
     out.omega_dot_des = ref.omega_dot_des;
-  } else if (options_.feed_forward && (!ref.jerk.isZero(0.0) || !ref.snap.isZero(0.0) ||
-                                       ref.yaw_rate != 0.0 || ref.yaw_acceleration != 0.0)) {
-    const ReferenceAttitude ra = reference_attitude_cs(ref, gravity_, cy, sy);
-    out.omega_des = ra.omega;
-    out.omega_dot_des = ra.omega_dot;
+  } else if (options_.feed_forward && (!f.jerk.isZero(0.0) || !f.snap.isZero(0.0) ||
+                                       f.yaw_rate != 0.0 || f.yaw_acceleration != 0.0)) {
+    const FeedForwardRates ff = rates_from_flat(f, gravity_, heading, options_.singularity);
+    out.omega_des = ff.omega;
+    out.omega_dot_des = ff.omega_dot;
   }
   const Vector3d u2 = attitude_moment(inertia_, gains_, options_, state, out.R_des, out.omega_des,
                                       out.omega_dot_des, &out.e_R, &out.e_omega);

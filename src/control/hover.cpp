@@ -22,17 +22,17 @@ HoverController::HoverController(const model::Vehicle& vehicle, const HoverGains
       thrust_range_(vehicle) {}
 
 model::Command HoverController::compute(const model::State& state, const Reference& ref) const {
-  const Vector3d acc = ref.acceleration +
-                       gains_.velocity.cwiseProduct(ref.velocity - state.velocity) +
-                       gains_.position.cwiseProduct(ref.position - state.position);
+  const flatness::FlatOutput& f = ref.flat;
+  const Vector3d acc = f.acceleration + gains_.velocity.cwiseProduct(f.velocity - state.velocity) +
+                       gains_.position.cwiseProduct(f.position - state.position);
   double u1 = mass_ * (gravity_ + acc.z());
-  const double s = std::sin(ref.yaw), c = std::cos(ref.yaw);
+  const double s = std::sin(f.yaw), c = std::cos(f.yaw);
   const double phi_des = (acc.x() * s - acc.y() * c) / gravity_;
   const double theta_des = (acc.x() * c + acc.y() * s) / gravity_;
   const math::EulerZXY e = math::euler_zxy_from_rotation(state.R_WB);
   const Vector3d& w = state.omega_B;
-  const Vector3d angle_error(phi_des - e.roll, theta_des - e.pitch, wrap_angle(ref.yaw - e.yaw));
-  const Vector3d rate_error(-w.x(), -w.y(), ref.yaw_rate - w.z());
+  const Vector3d angle_error(phi_des - e.roll, theta_des - e.pitch, wrap_angle(f.yaw - e.yaw));
+  const Vector3d rate_error(-w.x(), -w.y(), f.yaw_rate - w.z());
   const Vector3d u2 =
       inertia_ * (gains_.angle.cwiseProduct(angle_error) + gains_.rate.cwiseProduct(rate_error));
   if (gains_.attitude_priority) u1 = thrust_range_.clamp(u1, u2);

@@ -23,11 +23,12 @@ model::Command compensate_motor_lag(const model::Vehicle& vehicle, const model::
 
 model::RotorVector feedforward_rotor_speeds(const model::Vehicle& vehicle,
                                             const Reference& reference) {
-  const ReferenceAttitude ra = reference_attitude(reference, vehicle.gravity());
+  const FeedForwardRates ff = feed_forward_rates(reference, vehicle.gravity());
   const double u1 =
-      vehicle.mass() * (reference.acceleration + Vector3d(0.0, 0.0, vehicle.gravity())).norm();
+      vehicle.mass() * (reference.flat.acceleration + Vector3d(0.0, 0.0, vehicle.gravity())).norm();
   const Matrix3d& J = vehicle.inertia();
-  const Vector3d u2 = J * ra.omega_dot + ra.omega.cross(J * ra.omega);
+  // [MK11] u2 = J omega' + omega x J omega.
+  const Vector3d u2 = J * ff.omega_dot + ff.omega.cross(J * ff.omega);
   return vehicle.speeds_from_forces(vehicle.forces_from_wrench(u1, u2));
 }
 

@@ -99,7 +99,7 @@ model::Command Sequencer::compute(double t, const model::State& state) {
     phase_start_ = t;
   }
   const Phase& p = phases_[static_cast<std::size_t>(current_)];
-  return p.controller(state, p.reference(t - phase_start_));
+  return p.controller.compute(state, p.reference(t - phase_start_));
 }
 
 }  // namespace flatflight::control

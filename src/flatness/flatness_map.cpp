@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core.hpp"
+#include "flatflight/flatness/attitude.hpp"
 
 namespace flatflight::flatness {
 
@@ -88,46 +89,17 @@ Singularity flat_state(const FlatOutput& flat, const model::Vehicle& vehicle, Fl
 
 Singularity flat_inputs(const FlatOutput& flat, const model::Vehicle& vehicle, FlatInputs& out,
                         const SingularityTolerance& tolerance) {
-  const Vector3d t = flat.acceleration + Vector3d(0.0, 0.0, vehicle.gravity());
-  const double tau = t.norm();
-  if (!(tau >= tolerance.thrust)) return Singularity::kFreeFall;
-  const double inv_tau = 1.0 / tau;
-  const Vector3d b3 = inv_tau * t;
-  const double cy = std::cos(flat.yaw), sy = std::sin(flat.yaw);
-  const Vector3d c(cy, sy, 0.0), cp(-sy, cy, 0.0);
-  const Vector3d n = b3.cross(c);
-  const double nu = n.norm();
-  if (!(nu >= tolerance.heading)) return Singularity::kThrustParallelToHeading;
-  const Vector3d b2 = n / nu;
-  const Vector3d b1 = b2.cross(b3);
-  const Vector3d& j = flat.jerk;
-  const Vector3d& s = flat.snap;
-  const double psi1 = flat.yaw_rate, psi2 = flat.yaw_acceleration;
-  // b1 . c = nu (b1 = (c - (c.b3) b3) / nu).
-  const double b3c = b3.dot(c), b2cp = b2.dot(cp), b1cp = b1.dot(cp), b3cp = b3.dot(cp);
-  const double b1j = b1.dot(j), b2j = b2.dot(j);
-  const double tau1 = b3.dot(j);
-  const double p = -b2j * inv_tau, q = b1j * inv_tau;
-  const double inv_nu = 1.0 / nu;
-  const double r = (p * b3c + psi1 * b2cp) * inv_nu;
-  // tau q = b1.j, tau p = -b2.j, nu r = p b3.c + psi' b2.cp, differentiated with
-  // b1' = r b2 - q b3, b2' = -r b1 + p b3, b3' = q b1 - p b2, c' = psi' cp, cp' = -psi' c.
-  const double tau2 = b3.dot(s) + tau * (p * p + q * q);
-  const double p1 = (-b2.dot(s) + r * b1j - 2.0 * tau1 * p) * inv_tau;
-  const double q1 = (b1.dot(s) + r * b2j - 2.0 * tau1 * q) * inv_tau;
-  const double d_b1c = -q * b3c + psi1 * b1cp;
-  const double d_b3c = q * nu + psi1 * b3cp;
-  const double d_b2cp = -r * b1cp + p * b3cp;
-  const double r1 = (p1 * b3c + p * d_b3c + psi2 * b2cp + psi1 * d_b2cp - r * d_b1c) * inv_nu;
+  FlatAttitude a;
+  const Singularity kind = attitude_from_flat(flat, vehicle.gravity(), a, tolerance);
+  if (kind != Singularity::kNone) return kind;
   const double m = vehicle.mass();
-  out.R_WB.col(0) = b1;
-  out.R_WB.col(1) = b2;
-  out.R_WB.col(2) = b3;
-  out.omega_B = Vector3d(p, q, r);
-  out.omega_dot_B = Vector3d(p1, q1, r1);
-  out.thrust = m * tau;
-  out.thrust_rate = m * tau1;
-  out.thrust_acceleration = m * tau2;
+  out.R_WB = a.R_WB;
+  out.omega_B = a.omega_B;
+  out.omega_dot_B = a.omega_dot_B;
+  out.thrust = m * a.thrust_per_mass;
+  out.thrust_rate = m * a.thrust_per_mass_rate;
+  out.thrust_acceleration = m * a.thrust_per_mass_acceleration;
+  // [MK11] u2 = J omega' + omega x J omega.
   const Matrix3d& J = vehicle.inertia();
   out.moment_B = J * out.omega_dot_B + out.omega_B.cross(J * out.omega_B);
   out.rotor_forces = vehicle.allocation_inverse() *

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "flatflight/math/so3.hpp"
 
@@ -53,13 +54,14 @@ RigidBodyDerivative rigid_body_derivative(const Vehicle& vehicle, const State& s
   return out;
 }
 
-Integrator::Integrator(const Vehicle& vehicle, double dt) : vehicle_(&vehicle), dt_(dt) {
-  const auto n = static_cast<Eigen::Index>(vehicle.rotor_count());
+Integrator::Integrator(Vehicle vehicle, double dt) : vehicle_(std::move(vehicle)), dt_(dt) {
+  const Vehicle& v = vehicle_;
+  const auto n = static_cast<Eigen::Index>(v.rotor_count());
   decay_start_.resize(n);
   decay_half_.resize(n);
   decay_full_.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
-    const double tau = vehicle.rotor(static_cast<int>(i)).motor_time_constant;
+    const double tau = v.rotor(static_cast<int>(i)).motor_time_constant;
     decay_start_[i] = tau > 0.0 ? 1.0 : 0.0;  // without lag the set-point acts at once
     decay_half_[i] = tau > 0.0 ? std::exp(-0.5 * dt / tau) : 0.0;
     decay_full_[i] = tau > 0.0 ? std::exp(-dt / tau) : 0.0;
@@ -91,7 +93,7 @@ State advance(const State& s0, const RigidBodyDerivative& k, double h) {
 
 State Integrator::step(const State& s0, const RotorSpeedCommand& command,
                        const Disturbance& disturbance) const {
-  const Vehicle& v = *vehicle_;
+  const Vehicle& v = vehicle_;
   const double h = dt_;
   const RotorVector& w_cmd = command.speeds;
   // Exact motor-lag solution at the stage times 0, h/2 and h.

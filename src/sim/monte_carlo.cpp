@@ -69,17 +69,17 @@ std::vector<TrialInitial> sample_initial_conditions(const MonteCarloOptions& o) 
   return out;
 }
 
-TrialOutcome run_trial(const model::Vehicle& vehicle, const BasinController& controller,
+TrialOutcome run_trial(const model::Vehicle& vehicle, const control::AnyController& controller,
                        const TrialInitial& initial, const control::Reference& reference,
                        const control::GeometricGains& basin_gains, const MonteCarloOptions& o) {
-  const Eigen::Matrix3d R_hover = math::rotation_from_euler_zxy({0.0, 0.0, reference.yaw});
+  const Eigen::Matrix3d R_hover = math::rotation_from_euler_zxy({0.0, 0.0, reference.flat.yaw});
   TrialOutcome out;
   out.angle = math::rotation_angle(R_hover.transpose() * initial.R_WB);
   out.omega_norm = initial.omega_B.norm();
   out.margins = control::basin_margins(initial.R_WB, R_hover, initial.omega_B, vehicle.inertia(),
                                        basin_gains);
 
-  model::State s = model::hover_state(vehicle, reference.position);
+  model::State s = model::hover_state(vehicle, reference.flat.position);
   s.R_WB = initial.R_WB;
   s.omega_B = initial.omega_B;
   const model::Integrator integrator(vehicle, o.physics_dt);
@@ -90,7 +90,7 @@ TrialOutcome run_trial(const model::Vehicle& vehicle, const BasinController& con
   bool inside = true;
   model::RotorSpeedCommand command;
   for (long k = 0; k <= steps; ++k) {
-    if (!finite_state(s) || (s.position - reference.position).norm() > o.max_position_error ||
+    if (!finite_state(s) || (s.position - reference.flat.position).norm() > o.max_position_error ||
         s.omega_B.norm() > o.max_body_rate_bound) {
       out.diverged = true;
       inside = false;
@@ -98,7 +98,7 @@ TrialOutcome run_trial(const model::Vehicle& vehicle, const BasinController& con
     }
     if (k >= window_start) {
       const double att = math::rotation_angle(R_hover.transpose() * s.R_WB);
-      const double pos = (s.position - reference.position).norm();
+      const double pos = (s.position - reference.flat.position).norm();
       out.final_attitude_error = att;
       out.final_position_error = pos;
       if (att > c.attitude || s.omega_B.norm() > c.body_rate || s.velocity.norm() > c.speed ||
@@ -107,7 +107,7 @@ TrialOutcome run_trial(const model::Vehicle& vehicle, const BasinController& con
       }
     }
     if (k == steps) break;
-    command.speeds = model::rotor_speed_setpoints(vehicle, controller(s, reference));
+    command.speeds = model::rotor_speed_setpoints(vehicle, controller.compute(s, reference));
     for (long j = 0; j < substeps; ++j) s = integrator.step(s, command);
   }
   out.converged = inside && !out.diverged;
@@ -115,7 +115,7 @@ TrialOutcome run_trial(const model::Vehicle& vehicle, const BasinController& con
 }
 
 std::vector<TrialOutcome> run_trials(const model::Vehicle& vehicle,
-                                     const BasinController& controller,
+                                     const control::AnyController& controller,
                                      const std::vector<TrialInitial>& initial,
                                      const control::GeometricGains& basin_gains,
                                      const MonteCarloOptions& o) {
@@ -220,7 +220,7 @@ std::vector<std::string> basin_diagnostic_names() {
 }
 
 DiagnosticsFn basin_diagnostics(const control::GeometricController& controller,
-                                std::function<control::Reference(double)> reference) {
+                                ReferenceSource reference) {
   if (!reference) throw InputError("reference", "is empty");
   return [&controller, reference = std::move(reference)](double t, const model::State& s,
                                                          const model::Command&, double* out) {

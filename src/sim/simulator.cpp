@@ -39,6 +39,7 @@ std::string divergence_reason(const model::State& s, const Options& o) {
 
 struct Running {
   model::Integrator integrator;
+  control::Reference hold;  // for an agent without a reference: its initial position
   model::State state;
   model::Command command;
   model::RotorSpeedCommand setpoints;
@@ -47,11 +48,13 @@ struct Running {
 
 }  // namespace
 
-ControlLaw hold_rotor_speeds(const model::RotorVector& speeds) {
-  return [speeds](double, const model::State&) { return model::Command::speeds(speeds); };
+Agent open_loop_agent(const model::Vehicle& vehicle, const model::State& initial,
+                      const model::RotorVector& speeds, double control_rate) {
+  Agent a{vehicle, initial, control::RotorSpeedHold(speeds), {}, control_rate, {}, {}, {}, {}};
+  return a;
 }
 
-Result simulate(std::vector<Agent>& agents, const Options& o) {
+Result simulate(const std::vector<Agent>& agents, const Options& o) {
   require_finite(o.duration, "duration");
   require_finite(o.physics_dt, "physics_dt");
   require_finite(o.log_rate, "log_rate");
@@ -81,18 +84,21 @@ Result simulate(std::vector<Agent>& agents, const Options& o) {
   Result result;
   result.logs.resize(agents.size());
   for (std::size_t i = 0; i < agents.size(); ++i) {
-    Agent& a = agents[i];
+    const Agent& a = agents[i];
     const std::string field = "agents[" + std::to_string(i) + "]";
     require_finite(a.control_rate, field + ".control_rate");
     if (!(a.control_rate > 0.0)) throw InputError(field + ".control_rate", "must be positive");
-    if (!a.control) throw InputError(field + ".control", "no control law given");
+    if (!a.controller && !a.sequencer) {
+      throw InputError(field + ".controller", "no controller (nor sequencer) given");
+    }
     if (a.initial.rotor_speeds.size() != a.vehicle.rotor_count()) {
       throw InputError(field + ".initial.rotor_speeds",
                        "has " + std::to_string(a.initial.rotor_speeds.size()) +
                            " entries for a vehicle with " +
                            std::to_string(a.vehicle.rotor_count()) + " rotors");
     }
-    run.push_back(Running{model::Integrator(a.vehicle, dt), a.initial, {}, {},
+    run.push_back(Running{model::Integrator(a.vehicle, dt),
+                          control::Reference::hover(a.initial.position), a.initial, {}, {},
                           whole_steps(1.0 / a.control_rate, dt, field + ".control_rate")});
     Log& log = result.logs[i];
     log.vehicle_name = a.vehicle.name();
@@ -115,7 +121,14 @@ Result simulate(std::vector<Agent>& agents, const Options& o) {
     for (std::size_t i = 0; i < agents.size(); ++i) {
       Running& r = run[i];
       if (k % r.steps_per_control == 0) {
-        r.command = agents[i].control(t, r.state);
+        const Agent& a = agents[i];
+        if (a.sequencer) {
+          r.command = a.sequencer->compute(t, r.state);
+        } else {
+          control::Reference reference = a.reference ? a.reference(t) : r.hold;
+          reference.flat.time = t;
+          r.command = a.controller.compute(r.state, reference);
+        }
         r.setpoints.speeds = model::rotor_speed_setpoints(agents[i].vehicle, r.command);
       }
       if (log_every > 0 && k % log_every == 0) {

@@ -3,15 +3,26 @@
 // hold, physics at 2 kHz) and analytic reference trajectories.
 #include <cmath>
 #include <functional>
+#include <stdexcept>
 #include <vector>
 
 #include "flatflight/control/reference.hpp"
+#include "flatflight/flatness/attitude.hpp"
 #include "flatflight/model/dynamics.hpp"
 #include "flatflight/model/presets.hpp"
 
 namespace flatflight::control::testing {
 
 using ReferenceAt = std::function<Reference(double t)>;
+
+// The reference's own attitude and rates (flatness::attitude_from_flat); it must be regular.
+inline flatness::FlatAttitude attitude_of(const Reference& r, double gravity) {
+  flatness::FlatAttitude a;
+  if (flatness::attitude_from_flat(r.flat, gravity, a) != flatness::Singularity::kNone) {
+    throw std::runtime_error("singular reference");
+  }
+  return a;
+}
 using Law = std::function<model::Command(double t, const model::State&, const Reference&)>;
 
 struct Sample {
@@ -45,11 +56,11 @@ inline Reference circle(double t, double radius, double speed) {
   const double w = speed / radius;
   const double c = std::cos(w * t), s = std::sin(w * t);
   Reference r;
-  r.position = radius * Eigen::Vector3d(c, s, 0.0);
-  r.velocity = radius * w * Eigen::Vector3d(-s, c, 0.0);
-  r.acceleration = -radius * w * w * Eigen::Vector3d(c, s, 0.0);
-  r.jerk = radius * w * w * w * Eigen::Vector3d(s, -c, 0.0);
-  r.snap = radius * w * w * w * w * Eigen::Vector3d(c, s, 0.0);
+  r.flat.position = radius * Eigen::Vector3d(c, s, 0.0);
+  r.flat.velocity = radius * w * Eigen::Vector3d(-s, c, 0.0);
+  r.flat.acceleration = -radius * w * w * Eigen::Vector3d(c, s, 0.0);
+  r.flat.jerk = radius * w * w * w * Eigen::Vector3d(s, -c, 0.0);
+  r.flat.snap = radius * w * w * w * w * Eigen::Vector3d(c, s, 0.0);
   return r;
 }
 
@@ -57,19 +68,20 @@ inline Reference circle(double t, double radius, double speed) {
 inline Reference wobble(double t) {
   Reference r;
   const double a = 1.3, b = 0.9, c = 2.1;
-  r.position = Eigen::Vector3d(std::sin(a * t), 0.5 * std::cos(b * t), 0.3 * std::sin(c * t));
-  r.velocity =
+  r.flat.position = Eigen::Vector3d(std::sin(a * t), 0.5 * std::cos(b * t), 0.3 * std::sin(c * t));
+  r.flat.velocity =
       Eigen::Vector3d(a * std::cos(a * t), -0.5 * b * std::sin(b * t), 0.3 * c * std::cos(c * t));
-  r.acceleration = Eigen::Vector3d(-a * a * std::sin(a * t), -0.5 * b * b * std::cos(b * t),
-                                   -0.3 * c * c * std::sin(c * t));
-  r.jerk = Eigen::Vector3d(-a * a * a * std::cos(a * t), 0.5 * b * b * b * std::sin(b * t),
-                           -0.3 * c * c * c * std::cos(c * t));
-  r.snap = Eigen::Vector3d(a * a * a * a * std::sin(a * t), 0.5 * b * b * b * b * std::cos(b * t),
-                           0.3 * c * c * c * c * std::sin(c * t));
+  r.flat.acceleration = Eigen::Vector3d(-a * a * std::sin(a * t), -0.5 * b * b * std::cos(b * t),
+                                        -0.3 * c * c * std::sin(c * t));
+  r.flat.jerk = Eigen::Vector3d(-a * a * a * std::cos(a * t), 0.5 * b * b * b * std::sin(b * t),
+                                -0.3 * c * c * c * std::cos(c * t));
+  r.flat.snap =
+      Eigen::Vector3d(a * a * a * a * std::sin(a * t), 0.5 * b * b * b * b * std::cos(b * t),
+                      0.3 * c * c * c * c * std::sin(c * t));
   const double k = 0.7;
-  r.yaw = 0.4 * std::sin(k * t) + 0.2;
-  r.yaw_rate = 0.4 * k * std::cos(k * t);
-  r.yaw_acceleration = -0.4 * k * k * std::sin(k * t);
+  r.flat.yaw = 0.4 * std::sin(k * t) + 0.2;
+  r.flat.yaw_rate = 0.4 * k * std::cos(k * t);
+  r.flat.yaw_acceleration = -0.4 * k * k * std::sin(k * t);
   return r;
 }
 
@@ -78,7 +90,7 @@ inline double rms_position_error(const std::vector<Sample>& samples, double from
   long n = 0;
   for (const Sample& s : samples) {
     if (s.t < from) continue;
-    sum += (s.state.position - s.reference.position).squaredNorm();
+    sum += (s.state.position - s.reference.flat.position).squaredNorm();
     ++n;
   }
   return n ? std::sqrt(sum / static_cast<double>(n)) : 0.0;

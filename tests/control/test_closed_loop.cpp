@@ -79,8 +79,7 @@ TEST(ClosedLoop, AttitudeErrorDecaysAtTheRateOfTheInnerLoop) {
   EXPECT_NEAR(log_slope(t, e, 0.4, 1.0), -10.0, 0.5);
 }
 
-sim::TrialOutcome hover_trial(const model::Vehicle& v, const sim::BasinController& c,
-                              double angle) {
+sim::TrialOutcome hover_trial(const model::Vehicle& v, const AnyController& c, double angle) {
   sim::TrialInitial in;
   in.R_WB = math::exp_so3(angle * Vector3d(1.0, 0.3, 0.0).normalized());
   sim::MonteCarloOptions o;
@@ -91,18 +90,12 @@ TEST(ClosedLoop, GeometricRecoversFrom170DegreesWhereTheHoverControllerFails) {
   const model::Vehicle v = model::preset("hummingbird");  // saturation and motor lag included
   const GeometricController geo(v);
   const HoverController hov(v);
-  const sim::BasinController g = [&](const model::State& s, const Reference& r) {
-    return geo.compute(s, r);
-  };
-  const sim::BasinController h = [&](const model::State& s, const Reference& r) {
-    return hov.compute(s, r);
-  };
+  const AnyController g = geo;
+  const AnyController h = hov;
   GeometricOptions rodrigues;
   rodrigues.error_form = AttitudeErrorForm::kRodrigues;
   const GeometricController geo_rod(v, GeometricGains{}, rodrigues);
-  const sim::BasinController gr = [&](const model::State& s, const Reference& r) {
-    return geo_rod.compute(s, r);
-  };
+  const AnyController gr = geo_rod;
   for (double deg : {20.0, 80.0, 120.0, 170.0}) {
     EXPECT_TRUE(hover_trial(v, g, deg * kDeg).converged) << deg;
     EXPECT_TRUE(hover_trial(v, gr, deg * kDeg).converged) << deg;
@@ -124,13 +117,13 @@ TEST(ClosedLoop, TracksAFastCircleFarFromHover) {
   const HoverController hov(v);
   const auto reference = [](double t) { return testing::circle(t, 1.0, 5.0); };
   const Reference r0 = reference(0.0);
-  const ReferenceAttitude ra = reference_attitude(r0, v.gravity());
-  EXPECT_GT(math::rotation_angle(ra.attitude.R_des), 60.0 * kDeg);
+  const flatness::FlatAttitude ra = testing::attitude_of(r0, v.gravity());
+  EXPECT_GT(math::rotation_angle(ra.R_WB), 60.0 * kDeg);
   model::State s = model::hover_state(v);
-  s.position = r0.position;
-  s.velocity = r0.velocity;
-  s.R_WB = ra.attitude.R_des;
-  s.omega_B = ra.omega;
+  s.position = r0.flat.position;
+  s.velocity = r0.flat.velocity;
+  s.R_WB = ra.R_WB;
+  s.omega_B = ra.omega_B;
   const auto a = testing::fly(
       v, s, reference,
       [&](double, const model::State& x, const Reference& r) { return geo.compute(x, r); }, 2.5);
@@ -159,12 +152,12 @@ TEST(MotorLag, CompensationRemovesTheLagError) {
     return r;
   };
   const Reference r0 = reference(0.0);
-  const ReferenceAttitude ra = reference_attitude(r0, v.gravity());
+  const flatness::FlatAttitude ra = testing::attitude_of(r0, v.gravity());
   model::State s = model::hover_state(v);
-  s.position = r0.position;
-  s.velocity = r0.velocity;
-  s.R_WB = ra.attitude.R_des;
-  s.omega_B = ra.omega;
+  s.position = r0.flat.position;
+  s.velocity = r0.flat.velocity;
+  s.R_WB = ra.R_WB;
+  s.omega_B = ra.omega_B;
   s.rotor_speeds = r0.rotor_speeds;
   const auto plain = testing::fly(
       v, s, reference,

@@ -42,7 +42,8 @@ TEST(GeometricController, MatchesHandComputationAtAFixedState) {
   s.R_WB = rot_x(alpha);
   s.omega_B = Vector3d(1.0, 2.0, 3.0);
   Reference r = Reference::hover();
-  r.acceleration = Vector3d(0.0, 0.0, 0.19);  // t = m (a + g e3) stays vertical at e_p, e_v = 0
+  r.flat.acceleration =
+      Vector3d(0.0, 0.0, 0.19);  // t = m (a + g e3) stays vertical at e_p, e_v = 0
   const GeometricOutput out = ctl.evaluate(s, r);
 
   // Desired acceleration by hand: a_T + K_v (0 - v) + K_p (0 - p).
@@ -109,19 +110,19 @@ TEST(GeometricController, AngularVelocityErrorIsInTheCurrentBodyFrame) {
 
 // The reference's own attitude rates against central finite differences of R_T(t):
 // hat(w) ~ R^T R', w' ~ (w(t+h) - w(t-h)) / 2h. Catches r = psi' e3.b3 (math.md).
-TEST(ReferenceAttitude, RatesMatchFiniteDifferences) {
+TEST(AttitudeFromFlat, RatesMatchFiniteDifferences) {
   const double h = 1e-5;
   for (double t : {0.0, 0.37, 1.1, 2.5, 4.0}) {
-    const ReferenceAttitude ra = reference_attitude(testing::wobble(t), 9.81);
-    const ReferenceAttitude ap = reference_attitude(testing::wobble(t + h), 9.81);
-    const ReferenceAttitude am = reference_attitude(testing::wobble(t - h), 9.81);
-    const Matrix3d R_dot = (ap.attitude.R_des - am.attitude.R_des) / (2.0 * h);
-    const Vector3d w_fd = math::vee(ra.attitude.R_des.transpose() * R_dot);
-    EXPECT_LT((ra.omega - w_fd).norm(), 1e-8) << "t=" << t;
-    const Vector3d w_dot_fd = (ap.omega - am.omega) / (2.0 * h);
-    EXPECT_LT((ra.omega_dot - w_dot_fd).norm(), 1e-7) << "t=" << t;
+    const flatness::FlatAttitude ra = testing::attitude_of(testing::wobble(t), 9.81);
+    const flatness::FlatAttitude ap = testing::attitude_of(testing::wobble(t + h), 9.81);
+    const flatness::FlatAttitude am = testing::attitude_of(testing::wobble(t - h), 9.81);
+    const Matrix3d R_dot = (ap.R_WB - am.R_WB) / (2.0 * h);
+    const Vector3d w_fd = math::vee(ra.R_WB.transpose() * R_dot);
+    EXPECT_LT((ra.omega_B - w_fd).norm(), 1e-8) << "t=" << t;
+    const Vector3d w_dot_fd = (ap.omega_B - am.omega_B) / (2.0 * h);
+    EXPECT_LT((ra.omega_dot_B - w_dot_fd).norm(), 1e-7) << "t=" << t;
     // The approximation r = psi' (e3 . b3) is visibly off on this curve.
-    EXPECT_GT(std::abs(ra.omega.z() - testing::wobble(t).yaw_rate * ra.attitude.R_des(2, 2)), 1e-4)
+    EXPECT_GT(std::abs(ra.omega_B.z() - testing::wobble(t).flat.yaw_rate * ra.R_WB(2, 2)), 1e-4)
         << "t=" << t;
   }
 }
@@ -136,23 +137,23 @@ TEST(GeometricController, FullFeedForwardIsExactOnTheReference) {
   const GeometricController ctl(v, {}, pure);
   for (double t : {0.2, 1.0, 1.7}) {
     const Reference r = testing::wobble(t);
-    const ReferenceAttitude ra = reference_attitude(r, v.gravity());
+    const flatness::FlatAttitude ra = testing::attitude_of(r, v.gravity());
     model::State s;
-    s.position = r.position;
-    s.velocity = r.velocity;
-    s.R_WB = ra.attitude.R_des;
-    s.omega_B = ra.omega;
+    s.position = r.flat.position;
+    s.velocity = r.flat.velocity;
+    s.R_WB = ra.R_WB;
+    s.omega_B = ra.omega_B;
     const GeometricOutput out = ctl.evaluate(s, r);
     EXPECT_LT(out.e_R.norm(), 1e-14);
     EXPECT_LT(out.e_omega.norm(), 1e-14);
     const Matrix3d& J = v.inertia();
-    const Vector3d u2 = J * ra.omega_dot + ra.omega.cross(J * ra.omega);
+    const Vector3d u2 = J * ra.omega_dot_B + ra.omega_B.cross(J * ra.omega_B);
     EXPECT_LT((out.command.moment_B - u2).norm(), 1e-12);
-    EXPECT_NEAR(out.command.thrust, v.mass() * (r.acceleration + Vector3d(0, 0, 9.81)).norm(),
+    EXPECT_NEAR(out.command.thrust, v.mass() * (r.flat.acceleration + Vector3d(0, 0, 9.81)).norm(),
                 1e-12);
     Reference peer = r;
     peer.has_body_rates = true;
-    peer.omega_des = Vector3d(0.0, 0.0, r.yaw_rate);
+    peer.omega_des = Vector3d(0.0, 0.0, r.flat.yaw_rate);
     peer.omega_dot_des = Vector3d::Zero();
     const GeometricOutput bad = ctl.evaluate(s, peer);
     EXPECT_GT(bad.e_omega.norm(), 0.02) << "t=" << t;
@@ -170,7 +171,7 @@ TEST(GeometricController, FreeFallHoldsTheCurrentThrustAxis) {
   s.omega_B = Vector3d(0.1, 0.2, 0.3);
   for (double residual : {0.0, 1e-12, -1e-9}) {
     Reference r = Reference::hover();
-    r.acceleration = Vector3d(0.0, 0.0, -9.81 + residual);  // t = m (a + g e3) ~ 0
+    r.flat.acceleration = Vector3d(0.0, 0.0, -9.81 + residual);  // t = m (a + g e3) ~ 0
     const GeometricOutput out = ctl.evaluate(s, r);
     EXPECT_TRUE(out.free_fall);
     EXPECT_TRUE(out.command.moment_B.allFinite());
@@ -188,16 +189,23 @@ TEST(GeometricController, FreeFallHoldsTheCurrentThrustAxis) {
   }
   // Just above the threshold the regular formula applies and agrees with the fallback here.
   Reference r = Reference::hover();
-  r.acceleration = Vector3d(0.0, 0.0, -9.81 + 1e-3);
+  r.flat.acceleration = Vector3d(0.0, 0.0, -9.81 + 1e-3);
   EXPECT_FALSE(ctl.evaluate(s, r).free_fall);
 }
+
+struct DesiredFrame {
+  Matrix3d R_des = Matrix3d::Identity();
+  flatness::Singularity kind = flatness::Singularity::kNone;
+};
 
 TEST(DesiredAttitude, ThrustParallelToHeadingIsDefined) {
   for (double yaw : {0.0, 0.8, -2.5}) {
     const Vector3d c(std::cos(yaw), std::sin(yaw), 0.0), y_c(-std::sin(yaw), std::cos(yaw), 0.0);
     for (double sign : {1.0, -1.0}) {
-      const DesiredAttitude d = desired_attitude(sign * 3.0 * c, yaw, Vector3d::UnitZ(), 1e-6);
-      EXPECT_TRUE(d.heading_singular);
+      DesiredFrame d;
+      d.kind = flatness::body_frame_or_limit(sign * 3.0 * c, flatness::Heading(yaw),
+                                             Vector3d::UnitZ(), d.R_des, {1e-9, 1e-6});
+      EXPECT_EQ(d.kind, flatness::Singularity::kThrustParallelToHeading);
       EXPECT_TRUE(d.R_des.allFinite());
       EXPECT_NEAR((d.R_des.transpose() * d.R_des - Matrix3d::Identity()).norm(), 0.0, 1e-15);
       EXPECT_NEAR(d.R_des.determinant(), 1.0, 1e-15);
@@ -205,8 +213,10 @@ TEST(DesiredAttitude, ThrustParallelToHeadingIsDefined) {
       EXPECT_NEAR((d.R_des.col(1) - y_c).norm(), 0.0, 1e-15);
       // The limit from above: thrust tilted up by 1e-4 rad gives almost the same R_des.
       const Vector3d tilted = sign * std::cos(1e-4) * c + std::sin(1e-4) * Vector3d::UnitZ();
-      const DesiredAttitude near = desired_attitude(tilted, yaw, Vector3d::UnitZ(), 1e-6);
-      EXPECT_FALSE(near.heading_singular);
+      DesiredFrame near;
+      near.kind = flatness::body_frame_or_limit(tilted, flatness::Heading(yaw), Vector3d::UnitZ(),
+                                                near.R_des, {1e-9, 1e-6});
+      EXPECT_EQ(near.kind, flatness::Singularity::kNone);
       EXPECT_LT((near.R_des - d.R_des).norm(), 1e-3);
     }
   }

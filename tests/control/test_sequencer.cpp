@@ -21,21 +21,17 @@ TEST(Sequencer, FliesTrajectoryThenAttitudeThenHoverAndLogsEverySwitch) {
   const model::Vehicle v = model::preset("plus");
   const GeometricController geo(v);
   const AttitudeController att(v);
-  const ControlFunction g = [&](const model::State& s, const Reference& r) {
-    return geo.compute(s, r);
-  };
-  const ControlFunction a = [&](const model::State& s, const Reference& r) {
-    return att.compute(s, r);
-  };
+  const AnyController g = geo;
+  const AnyController a = att;
   // 1: accelerate along x at 2 m/s^2 until 2 m/s; 2: roll 60 degrees; 3: hover where we are.
   const Matrix3d rolled = math::rotation_from_euler_zxy({1.0471975511965976, 0.0, 0.0});
   std::vector<Phase> phases;
   phases.push_back({"accelerate", g,
                     [](double t) {
                       Reference r;
-                      r.position = Vector3d(t * t, 0.0, 0.0);
-                      r.velocity = Vector3d(2.0 * t, 0.0, 0.0);
-                      r.acceleration = Vector3d(2.0, 0.0, 0.0);
+                      r.flat.position = Vector3d(t * t, 0.0, 0.0);
+                      r.flat.velocity = Vector3d(2.0 * t, 0.0, 0.0);
+                      r.flat.acceleration = Vector3d(2.0, 0.0, 0.0);
                       return r;
                     },
                     SwitchCondition::speed_above(2.0)});
@@ -70,9 +66,7 @@ TEST(Sequencer, FliesTrajectoryThenAttitudeThenHoverAndLogsEverySwitch) {
 TEST(Sequencer, SwitchesOnTimeAndTimeout) {
   const model::Vehicle v = model::preset("plus");
   const GeometricController geo(v);
-  const ControlFunction g = [&](const model::State& s, const Reference& r) {
-    return geo.compute(s, r);
-  };
+  const AnyController g = geo;
   const ReferenceFunction h = [](double) { return Reference::hover(); };
   SwitchCondition never_reached = SwitchCondition::position_reached(Vector3d(100, 0, 0), 0.1);
   never_reached.timeout = 0.3;

@@ -6,6 +6,7 @@
 
 #include "flatflight/flatness/feasibility.hpp"
 #include "flatflight/flatness/flatness_map.hpp"
+#include "flatflight/flatness/time_scaling.hpp"
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/model/presets.hpp"
 #include "flatflight/trajectory/time_allocation.hpp"

@@ -8,6 +8,7 @@
 
 #include "flatflight/flatness/feasibility.hpp"
 #include "flatflight/flatness/flatness_map.hpp"
+#include "flatflight/flatness/time_scaling.hpp"
 #include "flatflight/model/presets.hpp"
 #include "sinusoid_trajectory.hpp"
 

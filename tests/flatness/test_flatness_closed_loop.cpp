@@ -9,6 +9,7 @@
 
 #include "flatflight/control/flat_reference.hpp"
 #include "flatflight/control/geometric.hpp"
+#include "flatflight/flatness/attitude.hpp"
 #include "flatflight/flatness/flatness_map.hpp"
 #include "flatflight/flatness/references.hpp"
 #include "flatflight/math/so3.hpp"
@@ -69,8 +70,10 @@ TEST(FlatnessDynamics, OpenLoopReplayOfRotorSpeedsFollowsTheTrajectory) {
   EXPECT_LT(worst_angle, 1e-6);
 }
 
-// control::reference_attitude derives omega and omega' on its own (control/geometric.cpp).
-TEST(FlatnessDynamics, AgreesWithTheControllersOwnReferenceRates) {
+// Without body rates in the reference the controller takes its feed-forward from the lean
+// closed form (flatness::attitude_from_flat via control::feed_forward_rates); the full map
+// derives the same quantities by differentiating the normalisations (src/flatness/core.hpp).
+TEST(FlatnessDynamics, ControllerFeedForwardAgreesWithTheFullMap) {
   const model::Vehicle vehicle = model::preset("hummingbird");
   std::mt19937_64 gen(3);
   double worst = 0.0;
@@ -80,12 +83,17 @@ TEST(FlatnessDynamics, AgreesWithTheControllersOwnReferenceRates) {
     const FlatState s = flat_state(f, vehicle);
     control::Reference r = control::reference_from_flat_state(s);
     r.has_body_rates = false;  // the controller's own derivation from the flat outputs
-    const control::ReferenceAttitude a = control::reference_attitude(r, vehicle.gravity());
-    worst = std::max({worst, (a.attitude.R_des - s.R_WB).norm(),
+    const control::FeedForwardRates a = control::feed_forward_rates(r, vehicle.gravity());
+    ASSERT_EQ(a.singularity, Singularity::kNone);
+    Matrix3d R;
+    ASSERT_EQ(body_frame(f.acceleration + Vector3d(0, 0, vehicle.gravity()), Heading(f.yaw), R),
+              Singularity::kNone);
+    worst = std::max({worst, (R - s.R_WB).norm(),
                       (a.omega - s.omega_B).norm() / std::max(1.0, s.omega_B.norm()),
                       (a.omega_dot - s.omega_dot_B).norm() / std::max(1.0, s.omega_dot_B.norm())});
   }
-  std::printf("  largest difference from control::reference_attitude: %.3g\n", worst);
+  std::printf("  largest difference of the controller feed-forward from the full map: %.3g\n",
+              worst);
   EXPECT_LT(worst, 1e-9);
 }
 

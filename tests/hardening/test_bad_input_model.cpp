@@ -109,7 +109,7 @@ TEST(BadVehicle, UnknownPreset) {
 sim::Agent hover_agent() {
   const Vehicle v = model::preset("crazyflie");
   const model::State s = model::hover_state(v);
-  return sim::Agent{v, s, sim::hold_rotor_speeds(v.hover_rotor_speeds()), 500.0, {}, {}, {}};
+  return sim::open_loop_agent(v, s, v.hover_rotor_speeds(), 500.0);
 }
 
 TEST(BadSimulation, NaNOptionsAndSteps) {
@@ -134,7 +134,7 @@ TEST(BadSimulation, DivergenceReportedWithTime) {
   // spins the vehicle up until |omega| passes the divergence bound.
   model::RotorVector w = a.vehicle.hover_rotor_speeds();
   for (int i = 0; i < 4; ++i) w[i] = i % 2 == 0 ? a.vehicle.rotor(i).max_speed : 0.0;
-  a.control = sim::hold_rotor_speeds(w);
+  a.controller = control::RotorSpeedHold(w);
   std::vector<sim::Agent> agents{a};
   sim::Options o;
   o.duration = 10.0;

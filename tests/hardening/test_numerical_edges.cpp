@@ -10,6 +10,7 @@
 #include <random>
 
 #include "flatflight/control/geometric.hpp"
+#include "flatflight/flatness/attitude.hpp"
 #include "flatflight/flatness/flatness_map.hpp"
 #include "flatflight/math/so3.hpp"
 #include "flatflight/model/dynamics.hpp"
@@ -95,10 +96,9 @@ TEST(HeadingSingularity, DesiredAttitudeIsTheLimitFromAbove) {
   const double yaw = 0.3;
   const Vector3d c(std::cos(yaw), std::sin(yaw), 0.0);
   const Vector3d b3_current(0.0, 0.0, 1.0);
-  const control::DesiredAttitude at = control::desired_attitude(c, yaw, b3_current, 1e-9);
-  EXPECT_TRUE(at.heading_singular);
-  EXPECT_FALSE(at.free_fall);
-  const Matrix3d& R = at.R_des;
+  Matrix3d R;
+  EXPECT_EQ(flatness::body_frame_or_limit(c, flatness::Heading(yaw), b3_current, R),
+            flatness::Singularity::kThrustParallelToHeading);
   ASSERT_TRUE(R.allFinite());
   EXPECT_LT((R.transpose() * R - Matrix3d::Identity()).norm(), 1e-14);
   EXPECT_NEAR(R.determinant(), 1.0, 1e-14);
@@ -106,9 +106,10 @@ TEST(HeadingSingularity, DesiredAttitudeIsTheLimitFromAbove) {
   // The regular formula tilted towards c from above converges to it, linearly in the tilt.
   for (const double eps : {1e-2, 1e-3, 1e-4}) {
     const Vector3d force = c + eps * Vector3d::UnitZ();
-    const control::DesiredAttitude near = control::desired_attitude(force, yaw, b3_current, 1e-9);
-    EXPECT_FALSE(near.heading_singular);
-    EXPECT_LT((near.R_des - R).norm(), 3.0 * eps) << "eps " << eps;
+    Matrix3d near;
+    EXPECT_EQ(flatness::body_frame_or_limit(force, flatness::Heading(yaw), b3_current, near),
+              flatness::Singularity::kNone);
+    EXPECT_LT((near - R).norm(), 3.0 * eps) << "eps " << eps;
   }
 }
 
@@ -145,7 +146,7 @@ TEST(FreeFall, ControllerKeepsTheCurrentThrustAxis) {
   model::State s = model::hover_state(v);
   s.R_WB = Eigen::AngleAxisd(0.4, Vector3d(1, 1, 0).normalized()).toRotationMatrix();
   control::Reference ref = control::Reference::hover();
-  ref.acceleration = Vector3d(0.0, 0.0, -v.gravity());  // r''_des = -g e3: t = 0
+  ref.flat.acceleration = Vector3d(0.0, 0.0, -v.gravity());  // r''_des = -g e3: t = 0
   const control::GeometricOutput out = c.evaluate(s, ref);
   EXPECT_TRUE(out.free_fall);
   EXPECT_LT(out.force_des.norm(), 1e-12);
@@ -273,8 +274,8 @@ TEST(Pico, HoverIsAnExactEquilibrium) {
   const Eigen::Vector4d w = v.wrench_from_speeds(v.hover_rotor_speeds());
   EXPECT_NEAR(w[0] / (v.mass() * v.gravity()), 1.0, 1e-14);
   EXPECT_LT(w.tail<3>().norm(), 1e-15 * v.mass() * v.gravity());
-  std::vector<sim::Agent> agents{sim::Agent{
-      v, model::hover_state(v), sim::hold_rotor_speeds(v.hover_rotor_speeds()), 500.0, {}, {}, {}}};
+  std::vector<sim::Agent> agents{
+      sim::open_loop_agent(v, model::hover_state(v), v.hover_rotor_speeds(), 500.0)};
   sim::Options o;
   o.duration = 2.0;
   o.log_rate = 0.0;
@@ -294,8 +295,10 @@ TEST(Pico, ClosedLoopReturnsToHover) {
   std::vector<sim::Agent> agents{sim::Agent{
       v,
       s0,
-      [&c](double, const model::State& s) { return c.compute(s, control::Reference::hover()); },
+      c,
+      [](double) { return control::Reference::hover(); },
       500.0,
+      {},
       {},
       {},
       {}}};
@@ -345,8 +348,10 @@ TEST(StiffMotorLag, ClosedLoopWithMicrosecondLag) {
   std::vector<sim::Agent> agents{sim::Agent{
       v,
       model::hover_state(v, Vector3d(0.1, 0.0, 0.0)),
-      [&c](double, const model::State& s) { return c.compute(s, control::Reference::hover()); },
+      c,
+      [](double) { return control::Reference::hover(); },
       500.0,
+      {},
       {},
       {},
       {}}};

@@ -40,9 +40,7 @@ TEST(MonteCarlo, InitialAttitudesAreUniformOnSO3) {
 TEST(MonteCarlo, ResultsDependOnTheSeedNotOnTheThreadCount) {
   const model::Vehicle v = model::preset("hummingbird");
   const control::GeometricController geo(v);
-  const BasinController c = [&](const model::State& s, const control::Reference& r) {
-    return geo.compute(s, r);
-  };
+  const control::AnyController c = geo;
   MonteCarloOptions o;
   o.trials = 8;
   o.duration = 1.0;
@@ -69,9 +67,7 @@ TEST(MonteCarlo, ResultsDependOnTheSeedNotOnTheThreadCount) {
 TEST(MonteCarlo, NoCounterExampleToTheTrackingGuaranteeOnASmallBatch) {
   const model::Vehicle v = model::preset("hummingbird");
   const control::GeometricController geo(v);
-  const BasinController c = [&](const model::State& s, const control::Reference& r) {
-    return geo.compute(s, r);
-  };
+  const control::AnyController c = geo;
   MonteCarloOptions o;
   o.trials = 24;
   o.max_body_rate = 8.0;
@@ -124,11 +120,8 @@ namespace {
 TEST(BasinDiagnostics, LoggedAtEveryControlStepShowWhenRecoveryIsGuaranteed) {
   const model::Vehicle v = model::preset("hummingbird");
   const control::GeometricController geo(v);
-  std::vector<Agent> agents(1, Agent{v, model::hover_state(v), {}, 500.0, {}, {}, {}});
+  std::vector<Agent> agents(1, Agent{v, model::hover_state(v), geo, {}, 500.0, {}, {}, {}, {}});
   agents[0].initial.R_WB = math::exp_so3(Eigen::Vector3d(150.0 * std::numbers::pi / 180.0, 0, 0));
-  agents[0].control = [&](double, const model::State& s) {
-    return geo.compute(s, control::Reference::hover());
-  };
   agents[0].diagnostic_names = basin_diagnostic_names();
   agents[0].diagnostics =
       basin_diagnostics(geo, [](double) { return control::Reference::hover(); });

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/timed_law.hpp"
+
 #include "flatflight/error.hpp"
 #include "flatflight/model/presets.hpp"
 
@@ -11,7 +13,7 @@ using Eigen::Vector3d;
 namespace {
 sim::Agent hovering(const model::Vehicle& v, const Vector3d& p, double rate = 500.0) {
   const model::State s = model::hover_state(v, p);
-  return sim::Agent{v, s, sim::hold_rotor_speeds(s.rotor_speeds), rate, {}, {}, {}};
+  return sim::open_loop_agent(v, s, s.rotor_speeds, rate);
 }
 }  // namespace
 
@@ -19,10 +21,10 @@ TEST(Simulator, HoldsTheCommandBetweenControlStepsAndLogsAtItsRate) {
   const model::Vehicle v = model::preset("crazyflie");
   std::vector<sim::Agent> agents{hovering(v, Vector3d::Zero(), 50.0)};
   std::vector<double> calls;
-  agents[0].control = [&](double t, const model::State& s) {
+  agents[0].controller = flatflight::testing::TimedLaw{[&](double t, const model::State& s) {
     calls.push_back(t);
     return model::Command::speeds(s.rotor_speeds);
-  };
+  }};
   sim::Options o;
   o.duration = 1.0;
   o.physics_dt = 1e-3;
@@ -44,7 +46,7 @@ TEST(Simulator, ZeroOrderHoldMatchesSteppingByHand) {
     return model::Command::thrust_moment(v.hover_thrust() * (1.0 - s.position.z()),
                                          Vector3d(1e-6, 0, 0));
   };
-  agents[0].control = law;
+  agents[0].controller = flatflight::testing::TimedLaw{law};
   sim::Options o;
   o.duration = 0.5;
   o.physics_dt = 1e-3;
@@ -64,9 +66,9 @@ TEST(Simulator, ZeroOrderHoldMatchesSteppingByHand) {
 TEST(Simulator, DetectsDivergenceAndReportsTheTime) {
   const model::Vehicle v = model::preset("crazyflie");
   std::vector<sim::Agent> agents{hovering(v, Vector3d::Zero())};
-  agents[0].control = [](double, const model::State&) {
+  agents[0].controller = flatflight::testing::TimedLaw{[](double, const model::State&) {
     return model::Command::thrust_moment(0.3, Vector3d(0, 0, std::nan("")));
-  };
+  }};
   agents[0].disturbance = [](double t, const model::State&) {
     model::Disturbance d;
     d.torque_B = Vector3d(0, 0, t > 0.25 ? 1e3 : 0.0);
@@ -124,7 +126,7 @@ TEST(Simulator, SeveralVehiclesStepIndependently) {
   std::vector<sim::Agent> both{hovering(cf, Vector3d(0, 0, 0)), hovering(hb, Vector3d(5, 0, 0))};
   model::RotorVector w = cf.hover_rotor_speeds();
   w[0] += 50;
-  both[0].control = sim::hold_rotor_speeds(w);
+  both[0].controller = control::RotorSpeedHold(w);
   std::vector<sim::Agent> one{both[0]};
   sim::Options o;
   o.duration = 0.3;

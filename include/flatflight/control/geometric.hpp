@@ -9,24 +9,23 @@
 // with e_w = w - R^T R_des w_des. Gains are diagonal. Attitude gains are J-scaled (the seed,
 // K_R in 1/s^2 and K_w in 1/s) by default, or unscaled ([Lee10], N m and N m s) if chosen.
 //
-// Singular points, each with a defined behaviour (never NaN):
-// - free fall, |t| < kFreeFallThrust * m g: b3_des is taken as the current thrust axis R e3
-//   (no attitude is demanded that the thrust could not use), and u1 = t . R e3 as always
-//   (then shaped by GeometricOptions::min_thrust_ratio and attitude_priority);
-// - b3_des parallel to the heading c = [cos psi, sin psi, 0], |b3_des x c| < kHeadingSingular:
-//   b2_des is the projection of y_c = e3 x c = [-sin psi, cos psi, 0] onto the plane normal
-//   to b3_des, which is the limit of the regular formula as b3_des tilts towards c from above.
-// Without reference body rates the feed-forward w_des, w'_des is derived exactly from the
-// reference's acceleration, jerk, snap and yaw derivatives (reference_attitude).
+// Singular points, each with a defined behaviour (never NaN), with the one convention of
+// flatness::SingularityTolerance (GeometricOptions::singularity):
+// - R_des is flatness::body_frame_or_limit of the commanded force t: in free fall
+//   (|t| / m below the thrust tolerance) b3_des is the current thrust axis R e3 (no attitude
+//   is demanded that the thrust could not use), and u1 = t . R e3 as always (then shaped by
+//   min_thrust_ratio and attitude_priority); with b3_des parallel to the heading c, b2_des is
+//   the limit of the regular formula as b3_des tilts towards c from above;
+// - the feed-forward w_des, w'_des: the reference's own (Reference::has_body_rates), else
+//   flatness::attitude_from_flat of the reference's flat outputs (feed_forward_rates); where
+//   the reference itself is singular, its yaw motion alone, (0, 0, psi') and (0, 0, psi'').
 #include <array>
 
 #include "flatflight/control/reference.hpp"
+#include "flatflight/flatness/attitude.hpp"
 #include "flatflight/model/state.hpp"
 
 namespace flatflight::control {
-
-inline constexpr double kFreeFallThrust = 1e-6;   // |t| / (m g) below which b3_des is undefined
-inline constexpr double kHeadingSingular = 1e-6;  // |b3_des x c| below which b2_des is undefined
 
 enum class AttitudeErrorForm {
   kVee,        // [Lee10]: e_R = 1/2 (R_des^T R - R^T R_des)^vee
@@ -63,6 +62,10 @@ struct GeometricOptions {
   // tilt that has built up a position error) that leaves no moment to stop the rotation,
   // and the vehicle tumbles past its target (measured in docs/control.md).
   bool attitude_priority = true;
+  // Where R_des and the feed-forward are singular (see above): |t| below 1e-5 m/s^2 (about
+  // 1e-6 g) or |b3 x c| below 1e-6. Wider than the flatness map's default (1e-9): the
+  // controller takes the defined limit before the regular formula loses its digits.
+  flatness::SingularityTolerance singularity{1e-5, 1e-6};
 };
 
 // The collective thrusts for which a moment u2 is producible within the rotor limits.
@@ -82,25 +85,17 @@ class ThrustRange {
   int count_ = 0;
 };
 
-// Desired attitude for a desired force direction and yaw, with the singular cases above.
-struct DesiredAttitude {
-  Matrix3d R_des = Matrix3d::Identity();
-  bool free_fall = false;         // |t| was below kFreeFallThrust m g
-  bool heading_singular = false;  // b3_des was parallel to the heading vector
-};
-// `force` is t (any positive multiple works); `current_b3` is used in free fall.
-DesiredAttitude desired_attitude(const Vector3d& force, double yaw, const Vector3d& current_b3,
-                                 double free_fall_threshold);
-
-// The reference's own attitude R_T (from t_T = a_T + g e3 and yaw) and its exact body rates
-// and accelerations, in the R_T body frame, from jerk, snap, yaw rate and yaw acceleration.
-// Uses b2 . c = 0 for the yaw rate (not the approximation r = psi' e3.b3, math.md).
-struct ReferenceAttitude {
-  DesiredAttitude attitude;
+// The feed-forward body rates of a reference, in its own desired body frame: omega_des and
+// omega_dot_des when the reference carries them, else those of flatness::attitude_from_flat
+// on reference.flat, else (a singular reference) the yaw motion alone. `singularity` tells
+// which reference point was singular (kNone when the rates are the map's).
+struct FeedForwardRates {
   Vector3d omega = Vector3d::Zero();
   Vector3d omega_dot = Vector3d::Zero();
+  flatness::Singularity singularity = flatness::Singularity::kNone;
 };
-ReferenceAttitude reference_attitude(const Reference& reference, double gravity);
+FeedForwardRates feed_forward_rates(const Reference& reference, double gravity,
+                                    const flatness::SingularityTolerance& tolerance = {});
 
 // e_R in the chosen form, from the attitude R and R_des.
 Vector3d attitude_error(const Matrix3d& R, const Matrix3d& R_des, AttitudeErrorForm form);
@@ -117,8 +112,8 @@ struct GeometricOutput {
   Vector3d omega_dot_des = Vector3d::Zero();
   Vector3d e_R = Vector3d::Zero();
   Vector3d e_omega = Vector3d::Zero();
-  bool free_fall = false;
-  bool heading_singular = false;
+  bool free_fall = false;         // R_des took the free-fall branch
+  bool heading_singular = false;  // R_des took the heading limit
 };
 
 // The attitude law alone: u2 for an attitude target (used by the attitude controller too).

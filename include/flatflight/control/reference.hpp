@@ -1,11 +1,13 @@
 #pragma once
-// What a controller is asked to track: the flat outputs (position through snap, yaw through
-// its second derivative) and, optionally, what the flatness map derives from them.
+// What a controller is asked to track: the flat outputs (flatness::FlatOutput: position
+// through crackle, yaw through its third derivative) and, optionally, what the flatness map
+// derives from them.
 //
 // Optional parts carry a flag rather than std::optional so that a Reference stays a plain
 // fixed-size value (no heap, trivially copyable apart from the RotorVector).
 #include <Eigen/Core>
 
+#include "flatflight/flatness/flat_output.hpp"
 #include "flatflight/model/vehicle.hpp"
 
 namespace flatflight::control {
@@ -14,18 +16,12 @@ using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
 struct Reference {
-  // Flat outputs, world frame.
-  Vector3d position = Vector3d::Zero();      // m
-  Vector3d velocity = Vector3d::Zero();      // m/s
-  Vector3d acceleration = Vector3d::Zero();  // m/s^2
-  Vector3d jerk = Vector3d::Zero();          // m/s^3
-  Vector3d snap = Vector3d::Zero();          // m/s^4
-  double yaw = 0.0;                          // rad, psi_T
-  double yaw_rate = 0.0;                     // rad/s
-  double yaw_acceleration = 0.0;             // rad/s^2
+  // The flat outputs, world frame (psi_T is flat.yaw).
+  flatness::FlatOutput flat;
 
   // Body rates of the desired attitude, in the desired body frame (from the flatness map).
-  // Without them the geometric controller derives omega_des from jerk and yaw rate itself.
+  // Without them the geometric controller derives omega_des from flat's jerk, snap and yaw
+  // derivatives (flatness::attitude_from_flat).
   bool has_body_rates = false;
   Vector3d omega_des = Vector3d::Zero();      // rad/s
   Vector3d omega_dot_des = Vector3d::Zero();  // rad/s^2
@@ -44,8 +40,14 @@ struct Reference {
   // Hold still at `position` with heading `yaw`.
   static Reference hover(const Vector3d& position = Vector3d::Zero(), double yaw = 0.0) {
     Reference r;
-    r.position = position;
-    r.yaw = yaw;
+    r.flat.position = position;
+    r.flat.yaw = yaw;
+    return r;
+  }
+  // Track these flat outputs, nothing else given.
+  static Reference from_flat(const flatness::FlatOutput& flat) {
+    Reference r;
+    r.flat = flat;
     return r;
   }
 };

@@ -1,8 +1,10 @@
 #pragma once
 // A sequencer: runs a list of phases, each a controller and a reference, and switches to the
 // next phase when the current one's condition holds (time in phase, position reached,
-// attitude reached, speed reached), logging every switch. This is how the seed's window
-// manoeuvre pieces trajectory, attitude and hover control together.
+// attitude reached, speed reached), logging every switch. This is how the window
+// manoeuvre of the Nonlinear Control lecture pieces trajectory, attitude and hover control
+// together. A simulated vehicle runs a Sequencer in place of a controller and a reference
+// (sim::Agent::sequencer).
 //
 // Hidden state, by design: the current phase, when it started, and the switch log. compute()
 // is therefore not const; one Sequencer flies one vehicle. The log is reserved up front, and
@@ -12,12 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "flatflight/control/controller.hpp"
 #include "flatflight/control/reference.hpp"
 #include "flatflight/model/state.hpp"
 
 namespace flatflight::control {
 
-using ControlFunction = std::function<model::Command(const model::State&, const Reference&)>;
 // The phase's reference at phase-local time t (0 when the phase starts).
 using ReferenceFunction = std::function<Reference(double t_phase)>;
 
@@ -48,7 +50,7 @@ struct SwitchCondition {
 
 struct Phase {
   std::string name;
-  ControlFunction controller;
+  AnyController controller;
   ReferenceFunction reference;
   SwitchCondition until;
 };

@@ -44,12 +44,11 @@ Singularity flat_state(const FlatOutput& flat, const model::Vehicle& vehicle, Fl
 FlatState flat_state(const FlatOutput& flat, const model::Vehicle& vehicle,
                      const SingularityTolerance& tolerance = {});
 
-// The lean forward map for hot loops (a controller's reference, a feasibility scan): what
-// a controller and the rotors need, without Euler angles, quaternion, third derivatives or
-// rotor speeds. Closed form in the body frame ([MK11] h vector, exact yaw rate):
-//   q = b1.j/|t|,  p = -b2.j/|t|,  r = (p b3.c + psi' b2.cp) / (b1.c)   (from d(b2.c)/dt = 0)
-// with cp = dc/dpsi, and omega' by differentiating the same three relations once more.
-// Agrees with flat_state to rounding (tested).
+// The lean forward map for hot loops (a feasibility scan, a reference at the control rate):
+// what a controller and the rotors need, without Euler angles, quaternion, third derivatives
+// or rotor speeds. R, omega and omega' come from attitude_from_flat (attitude.hpp), the one
+// closed-form derivation; u1 = m |t| and u2 = J omega' + omega x J omega. Agrees with
+// flat_state to rounding (tested).
 struct FlatInputs {
   Matrix3d R_WB = Matrix3d::Identity();
   Vector3d omega_B = Vector3d::Zero();

@@ -44,16 +44,18 @@ RigidBodyDerivative rigid_body_derivative(const Vehicle& vehicle, const State& s
                                           const Disturbance& disturbance);
 
 // A fixed-step integrator for one vehicle; precomputes the motor-lag decay for its step.
+// Holds its own copy of the vehicle (nothing to keep alive beside it).
 class Integrator {
  public:
-  Integrator(const Vehicle& vehicle, double dt);
+  Integrator(Vehicle vehicle, double dt);
   double dt() const { return dt_; }
+  const Vehicle& vehicle() const { return vehicle_; }
   // One step. `command` must already be saturated; it is held over the step.
   State step(const State& state, const RotorSpeedCommand& command,
              const Disturbance& disturbance = {}) const;
 
  private:
-  const Vehicle* vehicle_;
+  Vehicle vehicle_;
   double dt_;
   // Per rotor: 1 (0 without lag), exp(-h/(2 tau)), exp(-h/tau).
   RotorVector decay_start_, decay_half_, decay_full_;

@@ -18,14 +18,12 @@
 #include <vector>
 
 #include "flatflight/control/basin.hpp"
+#include "flatflight/control/controller.hpp"
 #include "flatflight/control/reference.hpp"
 #include "flatflight/model/dynamics.hpp"
 #include "flatflight/sim/simulator.hpp"
 
 namespace flatflight::sim {
-
-using BasinController =
-    std::function<model::Command(const model::State&, const control::Reference&)>;
 
 struct ConvergenceCriterion {
   double attitude = 0.05;  // rad
@@ -72,14 +70,14 @@ std::vector<TrialInitial> sample_initial_conditions(const MonteCarloOptions& opt
 
 // One trial; `basin_gains` only feed the margins (the inequalities are the geometric
 // controller's).
-TrialOutcome run_trial(const model::Vehicle& vehicle, const BasinController& controller,
+TrialOutcome run_trial(const model::Vehicle& vehicle, const control::AnyController& controller,
                        const TrialInitial& initial, const control::Reference& reference,
                        const control::GeometricGains& basin_gains,
                        const MonteCarloOptions& options);
 
 // All trials, on options.threads threads; outcome i belongs to initial condition i.
 std::vector<TrialOutcome> run_trials(const model::Vehicle& vehicle,
-                                     const BasinController& controller,
+                                     const control::AnyController& controller,
                                      const std::vector<TrialInitial>& initial,
                                      const control::GeometricGains& basin_gains,
                                      const MonteCarloOptions& options);
@@ -121,6 +119,6 @@ BasinCounts count(const std::vector<TrialOutcome>& outcomes);
 // attitude_rate_margin, attitude_guaranteed (0/1), tracking_energy_margin.
 std::vector<std::string> basin_diagnostic_names();
 DiagnosticsFn basin_diagnostics(const control::GeometricController& controller,
-                                std::function<control::Reference(double)> reference);
+                                ReferenceSource reference);
 
 }  // namespace flatflight::sim

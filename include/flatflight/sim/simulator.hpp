@@ -3,17 +3,23 @@
 // rate with a zero-order hold, several vehicles at once, scheduled impulses, sphere
 // collisions between vehicles, divergence detection, and a log at a chosen rate.
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "flatflight/control/controller.hpp"
+#include "flatflight/control/sequencer.hpp"
 #include "flatflight/model/dynamics.hpp"
 
 namespace flatflight::sim {
 
-// A control law: what to command at time t given the measured state. It is called at the
-// control rate only; its result is held between calls. Hidden state (an integrator, a
-// sequencer's phase) lives in whatever the law captures.
-using ControlLaw = std::function<model::Command(double t, const model::State& state)>;
+// The defaults of a closed-loop run, in one place (Agent, Options, FlightSettings).
+inline constexpr double kDefaultControlRate = 500.0;  // Hz
+inline constexpr double kDefaultPhysicsDt = 5e-4;     // s
+inline constexpr double kDefaultLogRate = 100.0;      // Hz
+
+// What a vehicle tracks: its reference at time t (s from the start of the run).
+using ReferenceSource = std::function<control::Reference(double t)>;
 // An optional disturbance, evaluated at every physics step (held over the step).
 using DisturbanceFn = std::function<model::Disturbance(double t, const model::State& state)>;
 // Optional extra log columns, filled at every log sample (e.g. a basin margin).
@@ -21,15 +27,28 @@ using DiagnosticsFn =
     std::function<void(double t, const model::State& state, const model::Command& command,
                        double* values)>;
 
+// One simulated vehicle. At every control step (control_rate, zero-order hold between)
+// it commands controller.compute(state, reference(t)); or, when `sequencer` is set, the
+// sequencer's command at t (its phases carry their own controllers and references; the
+// agent's controller and reference are then unused). An empty reference holds the initial
+// position (control::Reference::hover(initial.position)). The reference a controller gets
+// carries the time of the control step in flat.time.
 struct Agent {
   model::Vehicle vehicle;
   model::State initial;
-  ControlLaw control;
-  double control_rate = 500.0;  // Hz
+  control::AnyController controller;
+  ReferenceSource reference;    // may be empty
+  double control_rate = kDefaultControlRate;  // Hz
   DisturbanceFn disturbance;    // may be empty
   std::vector<std::string> diagnostic_names;
   DiagnosticsFn diagnostics;    // may be empty; writes diagnostic_names.size() values
+  // Shared so that the caller can read its switch log after the run.
+  std::shared_ptr<control::Sequencer> sequencer;  // may be empty
 };
+
+// An open-loop agent: `speeds` held from t = 0 (control::RotorSpeedHold).
+Agent open_loop_agent(const model::Vehicle& vehicle, const model::State& initial,
+                      const model::RotorVector& speeds, double control_rate = kDefaultControlRate);
 
 struct Impulse {
   double time = 0.0;  // s, applied at the first physics step at or after it
@@ -40,8 +59,8 @@ struct Impulse {
 
 struct Options {
   double duration = 1.0;      // s
-  double physics_dt = 5e-4;   // s; each control period is a whole number of these
-  double log_rate = 100.0;    // Hz; 0 logs nothing
+  double physics_dt = kDefaultPhysicsDt;  // s; each control period is a whole number of these
+  double log_rate = kDefaultLogRate;      // Hz; 0 logs nothing
   std::vector<Impulse> impulses;
   bool collisions = true;     // spheres of VehicleParams::radius
   double restitution = 0.5;   // of the normal relative velocity in a collision
@@ -83,9 +102,7 @@ struct Result {
 
 // Throws InputError for bad options (non-positive steps, a control period that is not a
 // multiple of physics_dt within 1e-9, ...). Divergence is reported in Result, not thrown.
-Result simulate(std::vector<Agent>& agents, const Options& options);
-
-// An open-loop law: the same rotor speeds forever.
-ControlLaw hold_rotor_speeds(const model::RotorVector& speeds);
+// A sequencer is stepped (it keeps its phase); everything else is only read.
+Result simulate(const std::vector<Agent>& agents, const Options& options);
 
 }  // namespace flatflight::sim
