@@ -1,9 +1,13 @@
 #pragma once
-// The one error type for bad input anywhere in flatflight.
+// The error type for bad input anywhere in flatflight: InputError, whose what() reads
+// "FILE:LINE: FIELD: MESSAGE", leaving out the parts that are unknown, so a user sees which
+// field of which file was wrong.
 //
-// what() reads "FILE:LINE: FIELD: MESSAGE", leaving out the parts that are unknown, so a
-// user sees which field of which file was wrong. Numerical failures that are not the
-// user's input (a singular flatness point, a diverging simulation) carry their own types.
+// What is not the user's input is reported otherwise: a singular point of the flatness map
+// as flatness::SingularityError (or a Singularity return value), a diverging simulation in
+// sim::Result (not thrown), a failed write as std::runtime_error naming the path
+// (io::write_file_atomically), and a zero or non-finite quaternion given to
+// math::rotation_from_quaternion_wxyz as std::invalid_argument.
 #include <stdexcept>
 #include <string>
 

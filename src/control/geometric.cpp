@@ -63,7 +63,7 @@ Vector3d attitude_moment(const Matrix3d& J, const GeometricGains& gains,
   const Vector3d w_des_B = RtRd * omega_des;
   const Vector3d e_w = w - w_des_B;
   const Vector3d feedback = gains.attitude.cwiseProduct(e_R) + gains.rate.cwiseProduct(e_w);
-  // Gyroscopic term w x J w (math.md; the seed's "w + I w").
+  // Gyroscopic term w x J w (docs/math.md; the lecture's "w + I w").
   Vector3d u2 = w.cross(J * w);
   u2 -= gains.scaling == AttitudeGainScaling::kInertiaScaled ? Vector3d(J * feedback) : feedback;
   if (options.feed_forward) {

@@ -6,10 +6,10 @@
 // Every quantity is carried with its time derivatives up to order K (K = 3 for omega_ddot
 // and the rotor-speed rates, K = 2 for omega_dot and the moments). The unit vectors come
 // from exact derivatives of u = x / |x| (normalize_derivatives), the frame from [MK11]
-// b3 = t/|t|, b2 = b3 x c / |b3 x c|, b1 = b2 x b3 (math.md), and the body rates from
+// b3 = t/|t|, b2 = b3 x c / |b3 x c|, b1 = b2 x b3 (docs/math.md), and the body rates from
 // R^T R' = hat(omega): with R' = R hat(omega), b3' = R (omega x e3) = q b1 - p b2 and
 // b2' = R (omega x e2) = -r b1 + p b3, so p = -b2.b3', q = b1.b3', r = -b1.b2'.
-// No r ~ psi' (e3.b3) shortcut (math.md).
+// No r ~ psi' (e3.b3) shortcut (docs/math.md).
 #include <array>
 #include <cmath>
 

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "core.hpp"
-#include "flatflight/flatness/attitude.hpp"
+#include "lean_attitude.hpp"
 
 namespace flatflight::flatness {
 
@@ -89,16 +89,15 @@ Singularity flat_state(const FlatOutput& flat, const model::Vehicle& vehicle, Fl
 
 Singularity flat_inputs(const FlatOutput& flat, const model::Vehicle& vehicle, FlatInputs& out,
                         const SingularityTolerance& tolerance) {
-  FlatAttitude a;
-  const Singularity kind = attitude_from_flat(flat, vehicle.gravity(), a, tolerance);
+  double tau[3];  // |t| and its two derivatives
+  const Singularity kind =
+      detail::lean_attitude(flat, vehicle.gravity(), Heading(flat.yaw), tolerance, out.R_WB,
+                            out.omega_B, out.omega_dot_B, tau);
   if (kind != Singularity::kNone) return kind;
   const double m = vehicle.mass();
-  out.R_WB = a.R_WB;
-  out.omega_B = a.omega_B;
-  out.omega_dot_B = a.omega_dot_B;
-  out.thrust = m * a.thrust_per_mass;
-  out.thrust_rate = m * a.thrust_per_mass_rate;
-  out.thrust_acceleration = m * a.thrust_per_mass_acceleration;
+  out.thrust = m * tau[0];
+  out.thrust_rate = m * tau[1];
+  out.thrust_acceleration = m * tau[2];
   // [MK11] u2 = J omega' + omega x J omega.
   const Matrix3d& J = vehicle.inertia();
   out.moment_B = J * out.omega_dot_B + out.omega_B.cross(J * out.omega_B);

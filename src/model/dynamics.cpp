@@ -48,7 +48,7 @@ RigidBodyDerivative rigid_body_derivative(const Vehicle& vehicle, const State& s
   out.acceleration.z() -= p.gravity;
   out.R_dot = s.R_WB * math::hat(s.omega_B);
   const Vector3d moment = wrench.tail<3>() + d.torque_B;
-  // [math.md] J w' = u2 - w x J w
+  // [docs/math.md] J w' = u2 - w x J w
   out.omega_dot =
       vehicle.inertia_inverse() * (moment - s.omega_B.cross(vehicle.inertia() * s.omega_B));
   return out;

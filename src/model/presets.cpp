@@ -112,7 +112,7 @@ VehicleParams hummingbird() {
   return p;
 }
 
-// The seed's plus layout with the Hummingbird's mass, inertia and rotors, no motor lag and
+// The lecture's plus layout with the Hummingbird's mass, inertia and rotors, no motor lag and
 // no lower speed limit: the idealised vehicle of the lecture's equations.
 VehicleParams plus() {
   VehicleParams p = hummingbird();
@@ -124,7 +124,7 @@ VehicleParams plus() {
   return p;
 }
 
-// The seed's Pico quadrotor: 11 cm tip to tip, 20 g, 6 m/s top speed. Only those three
+// The lecture's Pico quadrotor: 11 cm tip to tip, 20 g, 6 m/s top speed. Only those three
 // figures are published; the rest follows a stated scaling model from the Crazyflie
 // (length ratio s = 0.11 / 0.132): arm x s; inertia ~ m L^2, so x (0.020/0.030) s^2;
 // propeller diameter x s, so kF x s^4 and kM/kF x s; motor time constant x s^(1/2)

@@ -71,7 +71,7 @@ TEST(Basin, UnscaledGainsUseLambdaMinOfJ) {
   EXPECT_NEAR(guaranteed_rate_at_zero_attitude_error(J, g), std::sqrt(1000.0), 1e-12);
   // Energy: 1/2 (2e-3 * 961 / 1) = 0.961.
   EXPECT_NEAR(m.tracking_energy_margin, 1.0 - 0.961, 1e-12);
-  // About z the seed's inequality admits 31 rad/s, the energy 1/2 * 4e-3 * 961 / 3 = 0.64.
+  // About z the lecture's inequality admits 31 rad/s, the energy 1/2 * 4e-3 * 961 / 3 = 0.64.
   const BasinMargins z =
       basin_margins(Matrix3d::Identity(), Matrix3d::Identity(), Vector3d(0, 0, 31.0), J, g);
   EXPECT_NEAR(z.tracking_energy_margin, 1.0 - 0.5 * 4e-3 * 961.0 / 3.0, 1e-12);
@@ -92,7 +92,7 @@ TEST(Basin, RejectsBadGainsAndInertia) {
 
 // The Lyapunov function W = 1/2 e_w^T K_R^-1 J e_w + Psi (unscaled, diagonal gains) never
 // grows along the attitude closed loop without saturation (rotors that cannot saturate).
-// And: the seed's lambda_min inequality is not sufficient for Psi < 2 for ever: a yaw
+// And: the lecture's lambda_min inequality is not sufficient for Psi < 2 for ever: a yaw
 // spin inside it passes through 180 degrees (Psi = 2) because I_zz > lambda_min.
 TEST(Basin, EnergyIsNonIncreasingAndTheSeedsAttitudeBoundIsNotSufficient) {
   model::VehicleParams p = model::preset_params("plus");
@@ -114,7 +114,7 @@ TEST(Basin, EnergyIsNonIncreasingAndTheSeedsAttitudeBoundIsNotSufficient) {
     return 0.5 * s.omega_B.dot(J.diagonal().cwiseProduct(s.omega_B).cwiseQuotient(g.attitude)) +
            attitude_error_function(s.R_WB, r.attitude);
   };
-  // Inside the seed's attitude bound, with |w|^2 = 0.99 (2/lambda_min) k_R (2 - 0) about z.
+  // Inside the lecture's attitude bound, with |w|^2 = 0.99 (2/lambda_min) k_R (2 - 0) about z.
   model::State s = model::hover_state(v);
   const double bound =
       basin_margins(s.R_WB, r.attitude, Vector3d::Zero(), J, g).attitude_rate_bound;

@@ -32,7 +32,7 @@ TEST(GeometricController, MatchesHandComputationAtAFixedState) {
   g.velocity = Vector3d(1.0, 1.5, 2.0);
   g.attitude = Vector3d(100.0, 200.0, 50.0);
   g.rate = Vector3d(10.0, 20.0, 5.0);
-  GeometricOptions pure;  // the bare law of math.md, no thrust shaping
+  GeometricOptions pure;  // the bare law of docs/math.md, no thrust shaping
   pure.attitude_priority = false;
   const GeometricController ctl(v, g, pure);
   model::State s;
@@ -109,7 +109,7 @@ TEST(GeometricController, AngularVelocityErrorIsInTheCurrentBodyFrame) {
 }
 
 // The reference's own attitude rates against central finite differences of R_T(t):
-// hat(w) ~ R^T R', w' ~ (w(t+h) - w(t-h)) / 2h. Catches r = psi' e3.b3 (math.md).
+// hat(w) ~ R^T R', w' ~ (w(t+h) - w(t-h)) / 2h. Catches r = psi' e3.b3 (docs/math.md).
 TEST(AttitudeFromFlat, RatesMatchFiniteDifferences) {
   const double h = 1e-5;
   for (double t : {0.0, 0.37, 1.1, 2.5, 4.0}) {

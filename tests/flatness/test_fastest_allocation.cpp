@@ -1,4 +1,4 @@
-// Issue 5(c): the fastest minimum-snap time allocation within a vehicle's limits, and the
+// The fastest minimum-snap time allocation within a vehicle's limits, and the
 // published Crazyswarm trajectory against the Crazyflie's limits.
 #include <gtest/gtest.h>
 

@@ -84,7 +84,7 @@ TEST(FlatnessMap, FiniteDifferencesOverRandomTrajectoriesWithYaw) {
   }
 }
 
-// The shortcut r ~ psi' (e3 . b3) that math.md warns about is measurably wrong; the exact
+// The shortcut r ~ psi' (e3 . b3) that docs/math.md warns about is measurably wrong; the exact
 // map is not.
 TEST(FlatnessMap, YawRateIsNotTheSmallAngleShortcut) {
   const model::Vehicle vehicle = model::preset("hummingbird");
@@ -96,7 +96,7 @@ TEST(FlatnessMap, YawRateIsNotTheSmallAngleShortcut) {
   const FlatState s = flat_state(f, vehicle);
   const double shortcut = f.yaw_rate * s.R_WB(2, 2);
   EXPECT_GT(std::abs(s.omega_B.z() - shortcut), 1e-3);
-  // Independent check through the Z-X-Y Euler-rate relation of math.md:
+  // Independent check through the Z-X-Y Euler-rate relation of docs/math.md:
   // r = s_theta phi' + c_phi c_theta psi', the Euler rates by finite differences.
   const auto euler_at = [&](double dt) {
     FlatOutput g = f;

@@ -1,4 +1,4 @@
-// The bad-input catalogue (issue 6, docs/errors.md), files and the planner: waypoint YAML
+// The bad-input catalogue (docs/errors.md), files and the planner: waypoint YAML
 // and CSV, trajectory JSON, Crazyflie CSV, sampled CSV, the minimum-derivative solver. Each
 // case checks the exact message a user sees: "FILE:LINE: FIELD: MESSAGE".
 #include <gtest/gtest.h>

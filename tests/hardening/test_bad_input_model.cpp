@@ -1,4 +1,4 @@
-// The bad-input catalogue (issue 6, docs/errors.md), vehicle parameters and the simulator:
+// The bad-input catalogue (docs/errors.md), vehicle parameters and the simulator:
 // each case checks the exact message (field first) and that it is an InputError.
 #include <gtest/gtest.h>
 

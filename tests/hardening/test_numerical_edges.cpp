@@ -1,4 +1,4 @@
-// Numerical edge cases (issue 6.4), each checked against something independent: Eigen's
+// Numerical edge cases, each checked against something independent: Eigen's
 // AngleAxis for rotations, the limit of the regular formula at the heading singularity,
 // the exact time-scaling law of minimum-derivative costs, the optimality conditions
 // (continuity of derivatives up to 2k-2), the hover equilibrium, and the closed-form motor
@@ -75,7 +75,7 @@ TEST(NearPi, AttitudeErrorsAndControllerStayFinite) {
     model::State s = model::hover_state(v);
     s.R_WB = Eigen::AngleAxisd(kPi - delta, axis).toRotationMatrix();
     const Matrix3d I = Matrix3d::Identity();
-    // [Lee10]: e_R = sin(theta) a, so |e_R| = sin(delta); the seed's form: |e_R| = theta.
+    // [Lee10]: e_R = sin(theta) a, so |e_R| = sin(delta); the lecture's form: |e_R| = theta.
     const Vector3d e_vee = control::attitude_error(s.R_WB, I, control::AttitudeErrorForm::kVee);
     EXPECT_NEAR(e_vee.norm(), std::sin(delta), 1e-15);
     const Vector3d e_rod =
@@ -247,7 +247,7 @@ TEST(Durations, OneMillionPieces) {
   const auto& tr = s.trajectory;
   ASSERT_EQ(tr.piece_count(), n);
   EXPECT_TRUE(std::isfinite(s.cost));
-  // The reference problem's cost grows about linearly in N (issue 5's figures:
+  // The reference problem's cost grows about linearly in N (the figures of docs/trajectory.md:
   // 8.187e7 at N = 1000): per piece it must stay within a factor of 2 of that.
   EXPECT_GT(s.cost / n, 0.5 * 8.187026897750e+07 / 1000);
   EXPECT_LT(s.cost / n, 2.0 * 8.187026897750e+07 / 1000);

@@ -110,7 +110,7 @@ TEST(Simulator, ImpulsesAndCollisionsConserveMomentum) {
   o.duration = 0.5;
   o.physics_dt = 1e-4;
   o.restitution = 0.5;
-  // Push them at each other at 1 m/s each: 2 m/s relative, as in the seed's experiment.
+  // Push them at each other at 1 m/s each: 2 m/s relative, as in the lecture's experiment.
   o.impulses = {{0.0, 0, Vector3d(v.mass() * 1.0, 0, 0), Vector3d::Zero()},
                 {0.0, 1, Vector3d(-v.mass() * 1.0, 0, 0), Vector3d::Zero()}};
   const sim::Result r = sim::simulate(agents, o);

@@ -2,7 +2,7 @@
 // The attitude controller: tracks Reference::attitude (R_des) and, when given, the body
 // rates omega_des / omega_dot_des, while holding the commanded collective thrust
 // Reference::thrust. The moment is the geometric attitude law of geometric.hpp (same gains,
-// same error forms). Used for flips and the seed's window manoeuvre. Without an attitude
+// same error forms). Used for flips and the lecture's window manoeuvre. Without an attitude
 // target (has_attitude false) it holds level at the reference yaw with thrust m g.
 // No hidden state.
 #include "flatflight/control/geometric.hpp"

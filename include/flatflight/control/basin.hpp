@@ -1,5 +1,5 @@
 #pragma once
-// The basin-of-attraction inequalities of [Lee10] as the seed quotes them (math.md):
+// The basin-of-attraction inequalities of [Lee10] as the lecture quotes them (docs/math.md):
 //
 //   Psi(R, R_des) = 1/2 tr[I - R_des^T R]
 //   tracking (position) result:  Psi < 1  and  |e_w|^2 <= (2 / lambda_min(J)) k_R (1 - Psi)
@@ -7,14 +7,14 @@
 //
 // What "k_R" and "J" mean depends on the gains' scaling. With unscaled gains ([Lee10],
 // moment -K_R e_R - ...), k_R is min_i K_R,ii and J the vehicle's inertia. With J-scaled gains
-// (the seed, moment -J K_R e_R - ...), the closed loop is Lee's with inertia I and gain
+// (the lecture, moment -J K_R e_R - ...), the closed loop is Lee's with inertia I and gain
 // matrix K_R, so lambda_min = 1 and k_R = min_i K_R,ii: the bound no longer depends on J.
 //
 // The energy form is the bound that the Lyapunov argument actually delivers for the
 // attitude dynamics with diagonal J and K_R: along the closed loop (constant R_des, w_des = 0)
 // W = 1/2 e_w^T M e_w + Psi, M = K_R^-1 J (unscaled) or K_R^-1 (J-scaled), is non-increasing
 // (dW/dt = -e_w^T K_R^-1 K_w e_w), so W(0) < c keeps Psi < c for ever. It differs from the
-// seed's form by lambda_max(M) versus 1/(k_R/lambda_min): the seed's inequality with
+// lecture's form by lambda_max(M) versus 1/(k_R/lambda_min): the lecture's inequality with
 // lambda_min(J) is not sufficient on its own when J is not isotropic (docs/control.md).
 // For a non-diagonal J the energy form uses the conservative M = lambda_max(J)/k_R I.
 #include "flatflight/control/geometric.hpp"

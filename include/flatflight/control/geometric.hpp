@@ -1,12 +1,12 @@
 #pragma once
-// The geometric tracking controller on SE(3) [Lee10, MK11] (math.md, "Geometric controller"):
+// The geometric tracking controller on SE(3) [Lee10, MK11] (docs/math.md, "Geometric controller"):
 //
 //   r''_des = r''_T + K_v (v_T - v) + K_p (r_T - r),   t = m (r''_des + g e3),  u1 = t . R e3
 //   R_des = [b2_des x b3_des, b2_des, b3_des],  b3_des = t/|t|,  b2_des = b3_des x c / |.|,
 //   c = [cos psi_T, sin psi_T, 0]
 //   u2 = w x J w - J (K_R e_R + K_w e_w) - J (hat(w) R^T R_des w_des - R^T R_des w'_des)
 //
-// with e_w = w - R^T R_des w_des. Gains are diagonal. Attitude gains are J-scaled (the seed,
+// with e_w = w - R^T R_des w_des. Gains are diagonal. Attitude gains are J-scaled (the lecture,
 // K_R in 1/s^2 and K_w in 1/s) by default, or unscaled ([Lee10], N m and N m s) if chosen.
 //
 // Singular points, each with a defined behaviour (never NaN), with the one convention of
@@ -29,11 +29,11 @@ namespace flatflight::control {
 
 enum class AttitudeErrorForm {
   kVee,        // [Lee10]: e_R = 1/2 (R_des^T R - R^T R_des)^vee
-  kRodrigues,  // the seed: R^T R_des = exp(theta hat(a)), e_R = -theta a
+  kRodrigues,  // the lecture: R^T R_des = exp(theta hat(a)), e_R = -theta a
 };
 
 enum class AttitudeGainScaling {
-  kInertiaScaled,  // the seed: moment -J (K_R e_R + K_w e_w); K_R in 1/s^2, K_w in 1/s
+  kInertiaScaled,  // the lecture: moment -J (K_R e_R + K_w e_w); K_R in 1/s^2, K_w in 1/s
   kUnscaled,       // [Lee10]: moment -(K_R e_R + K_w e_w);    K_R in N m,  K_w in N m s
 };
 

@@ -1,5 +1,5 @@
 #pragma once
-// The linearised hover controller, the seed's baseline (math.md, Z-X-Y small-angle laws):
+// The linearised hover controller, the lecture's baseline (docs/math.md, Z-X-Y small-angle laws):
 //
 //   r''_des = r''_T + K_v (v_T - v) + K_p (r_T - r),   u1 = m (g + r''_des,3)
 //   phi_des   = (r''_des,1 sin psi_T - r''_des,2 cos psi_T) / g
@@ -20,7 +20,7 @@ struct HoverGains {
   Vector3d velocity = Vector3d(5.6, 5.6, 5.6);     // K_v, 1/s
   Vector3d angle = Vector3d(400.0, 400.0, 150.0);  // k_p (phi, theta, psi), 1/s^2
   Vector3d rate = Vector3d(40.0, 40.0, 25.0);      // k_d (p, q, r), 1/s
-  // The thrust shaping of GeometricOptions::attitude_priority. Off by default: the seed's
+  // The thrust shaping of GeometricOptions::attitude_priority. Off by default: the lecture's
   // baseline is u1 = m (g + r''_des,3) as it stands, and with the shaping it recovers from
   // smaller tilts, not larger ones (measured in docs/control.md).
   bool attitude_priority = false;

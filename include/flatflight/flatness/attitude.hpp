@@ -17,6 +17,8 @@
 // |t| < tolerance.thrust, heading undefined when |b3 x c| < tolerance.heading. The map
 // reports them (Singularity); body_frame_or_limit is the one policy for a caller that must
 // still produce an attitude (a controller).
+#include <cmath>
+
 #include "flatflight/flatness/flat_output.hpp"
 
 namespace flatflight::flatness {
@@ -26,7 +28,7 @@ struct Heading {
   double cos_yaw = 1.0;
   double sin_yaw = 0.0;
   Heading() = default;
-  explicit Heading(double yaw);
+  explicit Heading(double yaw) : cos_yaw(std::cos(yaw)), sin_yaw(std::sin(yaw)) {}
 };
 
 // R_WB = [b1 b2 b3] for a thrust vector t and a heading. `t` may be any positive multiple of

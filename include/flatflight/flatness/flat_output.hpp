@@ -1,6 +1,6 @@
 #pragma once
 // Flat outputs sigma = (x, y, z, psi) of a quadrotor and their time derivatives [MK11], and
-// the singular points of the map from them to the full state (math.md).
+// the singular points of the map from them to the full state (docs/math.md).
 #include <Eigen/Core>
 #include <stdexcept>
 #include <string>
@@ -36,7 +36,7 @@ struct FlatOutput {
 // Throws InputError("trajectory", ...) for any other dimension or an empty trajectory.
 FlatOutput sample_flat_output(const trajectory::PiecewisePolynomial& trajectory, double t);
 
-// Where the flatness map has no answer [MK11, math.md]:
+// Where the flatness map has no answer [MK11, docs/math.md]:
 //  - kFreeFall: t = a + g e3 = 0, so the thrust direction b3 is undefined;
 //  - kThrustParallelToHeading: b3 parallel to c = [cos psi, sin psi, 0], so b2 is undefined;
 //  - kYawUnobservable (inverse map only): b3 horizontal, where every heading c in the

@@ -1,9 +1,9 @@
 #pragma once
-// The 3D differential-flatness map of a quadrotor, both directions [MK11, Fae18, math.md].
+// The 3D differential-flatness map of a quadrotor, both directions [MK11, Fae18, docs/math.md].
 //
 // Forward: (r, v, a, j, s, psi, psi', psi'') -> R, omega, omega', u1, u1', u1'', u2, rotor
 // forces and speeds; with crackle and psi''' also omega'', u2', and the rates of the rotor
-// forces and speeds. R is the geometric controller's desired attitude (math.md):
+// forces and speeds. R is the geometric controller's desired attitude (docs/math.md):
 //   b3 = t/|t|, t = a + g e3;  c = [cos psi, sin psi, 0];  b2 = b3 x c / |b3 x c|;  b1 = b2 x b3.
 // Every derivative is exact (derivatives of the normalisations, no small-angle or
 // r ~ psi' (e3.b3) shortcut), so a finite-difference check holds to rounding.
@@ -18,7 +18,7 @@ namespace flatflight::flatness {
 struct FlatState {
   FlatOutput flat;                                  // the sample it came from
   Matrix3d R_WB = Matrix3d::Identity();             // body to world, columns b1 b2 b3
-  math::EulerZXY euler;                             // Z-X-Y angles of R_WB (math.md)
+  math::EulerZXY euler;                             // Z-X-Y angles of R_WB (docs/math.md)
   Vector4d quaternion_wxyz = Vector4d(1, 0, 0, 0);  // (w, x, y, z), w >= 0
   Vector3d omega_B = Vector3d::Zero();              // rad/s, body frame
   Vector3d omega_dot_B = Vector3d::Zero();          // rad/s^2

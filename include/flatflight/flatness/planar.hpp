@@ -1,5 +1,5 @@
 #pragma once
-// Differential flatness of the planar (y-z) quadrotor of the seed and math.md, both ways:
+// Differential flatness of the planar (y-z) quadrotor of the lecture and docs/math.md, both ways:
 //   y'' = -(u1/m) sin phi,   z'' = (u1/m) cos phi - g,   Ixx phi'' = u2.
 // With b = (-sin phi, cos phi) the thrust direction in the y-z plane and e = (cos phi,
 // sin phi) = -db/dphi, the flat outputs (y, z) and their derivatives give
@@ -8,7 +8,7 @@
 //   (y'''', z'''')  = (u1''/m - (u1/m) phi'^2) b - (2 u1' phi' + u1 phi'')/m e   (4th)
 // so phi = atan2(-y'', z'' + g), u1 = m |(y'', z'' + g)|, u1' = m j.b, phi' = -m j.e / u1,
 // u1'' = m s.b + u1 phi'^2, phi'' = -(m s.e + 2 u1' phi') / u1, u2 = Ixx phi''.
-// (The seed's garbled vectors list these relations; this is the form that is implemented.)
+// (The lecture's garbled vectors list these relations; this is the form that is implemented.)
 #include <Eigen/Core>
 
 #include "flatflight/flatness/flat_output.hpp"

@@ -44,7 +44,7 @@ inline Matrix3d reorthonormalize(const Matrix3d& m) {
   return 0.5 * m * (3.0 * Matrix3d::Identity() - m.transpose() * m);
 }
 
-// Z-X-Y Euler angles of math.md: R = Rz(yaw) Rx(roll) Ry(pitch).
+// Z-X-Y Euler angles of docs/math.md: R = Rz(yaw) Rx(roll) Ry(pitch).
 struct EulerZXY {
   double roll = 0.0;   // phi, about the intermediate x axis, in [-pi/2, pi/2]
   double pitch = 0.0;  // theta, about the body y axis, in (-pi, pi]
@@ -54,7 +54,7 @@ Matrix3d rotation_from_euler_zxy(const EulerZXY& angles);
 // Singular at roll = +-pi/2 (gimbal lock), where yaw and pitch are not separable: there it
 // returns pitch = 0 and puts the whole rotation about z into yaw.
 EulerZXY euler_zxy_from_rotation(const Matrix3d& R);
-// omega_B = W(roll, pitch) * [roll_rate, pitch_rate, yaw_rate]  (math.md).
+// omega_B = W(roll, pitch) * [roll_rate, pitch_rate, yaw_rate]  (docs/math.md).
 Matrix3d euler_zxy_rates_to_body_rates(const EulerZXY& angles);
 
 // Quaternions, always (w, x, y, z). The returned quaternion has w >= 0.

@@ -1,5 +1,5 @@
 #pragma once
-// Newton-Euler dynamics of math.md with rotor speeds as state, and a fixed-step integrator.
+// Newton-Euler dynamics of docs/math.md with rotor speeds as state, and a fixed-step integrator.
 //
 //   m r'' = -m g e3 + R (sum F_i) e3 + R F_drag(v_B) + f_ext
 //   J w'  = u2 - w x J w + tau_ext,      R' = R hat(w),

@@ -1,5 +1,5 @@
 #pragma once
-// The planar (y-z) quadrotor of the seed and math.md, its own small type:
+// The planar (y-z) quadrotor of the lecture and docs/math.md, its own small type:
 //   y'' = -(u1/m) sin(phi),   z'' = (u1/m) cos(phi) - g,   Ixx phi'' = u2.
 // It is the 3D model restricted to motion in the y-z plane with R = Rx(phi).
 #include <Eigen/Core>

@@ -9,7 +9,7 @@
 
 namespace flatflight::model {
 
-// The seed's plus layout (math.md): rotor 1 on +x, 2 on +y, 3 on -x, 4 on -y at arm length
+// The lecture's plus layout (docs/math.md): rotor 1 on +x, 2 on +y, 3 on -x, 4 on -y at arm length
 // L; rotors 1 and 3 have spin +1, 2 and 4 spin -1; gamma = kM / kF.
 struct PlusLayout {
   double arm_length = 0.17;             // L, m

@@ -21,7 +21,7 @@ using RotorVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRotors, 1>;
 struct Rotor {
   Vector3d position_B = Vector3d::Zero();  // m, hub in the body frame
   // +1: the rotor's drag moment on the body is +kM w^2 about b3; -1: the opposite.
-  // In the seed's plus layout rotors 1 and 3 are +1, rotors 2 and 4 are -1 (math.md).
+  // In the lecture's plus layout rotors 1 and 3 are +1, rotors 2 and 4 are -1 (docs/math.md).
   int spin = 1;
   double thrust_coefficient = 0.0;   // kF, N/(rad/s)^2
   double moment_coefficient = 0.0;   // kM, N m/(rad/s)^2
@@ -30,7 +30,7 @@ struct Rotor {
   double motor_time_constant = 0.0;  // s, first-order lag w' = (w_cmd - w)/tau; 0: none
 };
 
-// Flight-envelope limits that feasibility checks use; infinity means unlimited.
+// Flight-envelope limits that feasibility checks use; the default 1e300 means unlimited.
 struct Limits {
   double max_speed = 1e300;      // m/s
   double max_body_rate = 1e300;  // rad/s, |omega|
