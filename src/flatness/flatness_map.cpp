@@ -4,6 +4,7 @@
 
 #include "core.hpp"
 #include "lean_attitude.hpp"
+#include "or_throw.hpp"
 
 namespace flatflight::flatness {
 
@@ -108,10 +109,8 @@ Singularity flat_inputs(const FlatOutput& flat, const model::Vehicle& vehicle, F
 
 FlatState flat_state(const FlatOutput& flat, const model::Vehicle& vehicle,
                      const SingularityTolerance& tolerance) {
-  FlatState s;
-  const Singularity kind = flat_state(flat, vehicle, s, tolerance);
-  if (kind != Singularity::kNone) throw SingularityError(kind, flat.time);
-  return s;
+  return detail::or_throw<FlatState>(
+      flat.time, [&](FlatState& s) { return flat_state(flat, vehicle, s, tolerance); });
 }
 
 StateAndInputs state_and_inputs(const FlatState& s) {
@@ -168,10 +167,9 @@ Singularity flat_output_from_state(const StateAndInputs& x, const model::Vehicle
 
 FlatOutput flat_output_from_state(const StateAndInputs& state, const model::Vehicle& vehicle,
                                   const SingularityTolerance& tolerance) {
-  FlatOutput f;
-  const Singularity kind = flat_output_from_state(state, vehicle, f, tolerance);
-  if (kind != Singularity::kNone) throw SingularityError(kind, state.time);
-  return f;
+  return detail::or_throw<FlatOutput>(state.time, [&](FlatOutput& f) {
+    return flat_output_from_state(state, vehicle, f, tolerance);
+  });
 }
 
 }  // namespace flatflight::flatness

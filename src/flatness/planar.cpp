@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "or_throw.hpp"
+
 namespace flatflight::flatness {
 
 Singularity planar_flat_state(const PlanarFlatOutput& flat, const model::PlanarParams& params,
@@ -29,10 +31,8 @@ Singularity planar_flat_state(const PlanarFlatOutput& flat, const model::PlanarP
 
 PlanarFlatState planar_flat_state(const PlanarFlatOutput& flat, const model::PlanarParams& params,
                                   const SingularityTolerance& tolerance) {
-  PlanarFlatState s;
-  const Singularity kind = planar_flat_state(flat, params, s, tolerance);
-  if (kind != Singularity::kNone) throw SingularityError(kind, flat.time);
-  return s;
+  return detail::or_throw<PlanarFlatState>(
+      flat.time, [&](PlanarFlatState& s) { return planar_flat_state(flat, params, s, tolerance); });
 }
 
 PlanarFlatOutput planar_flat_output(const PlanarFlatState& s, const model::PlanarParams& params,

@@ -24,14 +24,21 @@ ControllerKind controller_kind_from_name(std::string_view name, const std::strin
 }
 
 void validate(const FlightSettings& s) {
-  require_finite(s.control_rate, "control_rate");
-  require_finite(s.physics_dt, "physics_dt");
-  require_finite(s.log_rate, "log_rate");
-  require_finite(s.settle, "settle");
-  if (!(s.control_rate > 0.0)) throw InputError("control_rate", "must be positive");
-  if (!(s.physics_dt > 0.0)) throw InputError("physics_dt", "must be positive");
-  if (s.log_rate < 0.0) throw InputError("log_rate", "must not be negative");
-  if (s.settle < 0.0) throw InputError("settle", "must not be negative");
+  const struct {
+    const char* field;
+    double value;
+    bool in_range;
+    const char* range;
+  } checks[] = {
+      {"control_rate", s.control_rate, s.control_rate > 0.0, "must be positive"},
+      {"physics_dt", s.physics_dt, s.physics_dt > 0.0, "must be positive"},
+      {"log_rate", s.log_rate, s.log_rate >= 0.0, "must not be negative"},
+      {"settle", s.settle, s.settle >= 0.0, "must not be negative"},
+  };
+  for (const auto& c : checks) {
+    require_finite(c.value, c.field);
+    if (!c.in_range) throw InputError(c.field, c.range);
+  }
 }
 
 control::AnyController make_controller(const model::Vehicle& vehicle, const FlightSettings& s) {

@@ -39,8 +39,7 @@ TEST(MonteCarlo, InitialAttitudesAreUniformOnSO3) {
 
 TEST(MonteCarlo, ResultsDependOnTheSeedNotOnTheThreadCount) {
   const model::Vehicle v = model::preset("hummingbird");
-  const control::GeometricController geo(v);
-  const control::AnyController c = geo;
+  const control::AnyController c = control::GeometricController(v);
   MonteCarloOptions o;
   o.trials = 8;
   o.duration = 1.0;
@@ -66,10 +65,9 @@ TEST(MonteCarlo, ResultsDependOnTheSeedNotOnTheThreadCount) {
 
 TEST(MonteCarlo, NoCounterExampleToTheTrackingGuaranteeOnASmallBatch) {
   const model::Vehicle v = model::preset("hummingbird");
-  const control::GeometricController geo(v);
-  const control::AnyController c = geo;
   MonteCarloOptions o;
   o.trials = 24;
+  const control::AnyController c = control::GeometricController(v);
   o.max_body_rate = 8.0;
   o.duration = 4.0;
   const auto out = run_trials(v, c, sample_initial_conditions(o), control::GeometricGains{}, o);
