@@ -30,6 +30,7 @@
 #include "flatflight/io/crazyflie_csv.hpp"
 #include "flatflight/io/flight_files.hpp"
 #include "flatflight/io/log_csv.hpp"
+#include "flatflight/io/report.hpp"
 #include "flatflight/io/samples_csv.hpp"
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/io/trajectory_json.hpp"
