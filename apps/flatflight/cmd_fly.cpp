@@ -18,6 +18,7 @@
 #include "flatflight/planning/waypoint_problem.hpp"
 #include "flatflight/sim/flight.hpp"
 #include "flatflight/trajectory/derivative_order.hpp"
+#include "report_hooks.hpp"
 
 namespace flatflight::cli {
 namespace {
@@ -124,6 +125,7 @@ int cmd_fly(const Arguments& argv) {
                                    : feasibility.describe().c_str());
 
   io::write_flight(out_dir, flight, source);
+  if (!from_file) copy_world_beside(source, out_dir);
   const bool geometric = settings.controller == sim::ControllerKind::kGeometric;
   std::printf(
       "flight (%s controller%s, %g Hz control, %g s physics step): RMS position error "
@@ -134,6 +136,7 @@ int cmd_fly(const Arguments& argv) {
       g(m.max_position_error).c_str(), g(m.max_position_error_time).c_str(),
       g(m.final_position_error).c_str(), g(m.max_tilt * 180.0 / std::numbers::pi).c_str());
   std::printf("outputs: %s/{trajectory.json, log.csv, summary.json}\n", out_dir.string().c_str());
+  const int report = write_run_report("fly", out_dir);
   if (flight.diverged()) {
     std::fprintf(stderr, "flatflight fly: error: %s (outputs kept up to then)\n",
                  flight.simulation.message.c_str());
@@ -144,7 +147,7 @@ int cmd_fly(const Arguments& argv) {
                  vehicle.name().c_str(), feasibility.describe().c_str());
     return 3;  // flown and written anyway: the log shows what the limits did
   }
-  return 0;
+  return report;
 }
 
 }  // namespace flatflight::cli
