@@ -216,18 +216,20 @@ HullDistance hull_distance(std::span<const Vector3d> a, std::span<const Vector3d
   s.v[0] = {a[0] - b[0], 0, 0};
   s.lambda[0] = 1.0;
   Vector3d v = s.v[0].w;
-  double lower = 0.0;
+  double lower = 0.0, largest = v.squaredNorm();
   bool overlap = false;
   int iteration = 0;
   for (; iteration < 128; ++iteration) {
     const double vv = v.squaredNorm();
-    if (vv == 0.0) {
+    // At the origin to rounding (the tetrahedron test can miss it by ulps): overlapping.
+    if (vv <= 1e-30 * largest) {
       overlap = true;
       break;
     }
     const int ia = support(a, -v), ib = support(b, v);
     const Vector3d w = a[static_cast<std::size_t>(ia)] - b[static_cast<std::size_t>(ib)];
     const double vw = v.dot(w);
+    largest = std::max(largest, w.squaredNorm());
     // Every z of conv(a) - conv(b) has z.v >= w.v, hence |z| >= w.v / |v|.
     lower = std::max(lower, vw / std::sqrt(vv));
     if (vv - vw <= 1e-12 * vv) break;

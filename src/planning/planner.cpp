@@ -24,6 +24,12 @@ std::string waypoint_field(std::size_t i) {
   return "waypoints[" + std::to_string(i) + "]";
 }
 
+std::string speed_text(double v) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.3g m/s", v);
+  return buf;
+}
+
 std::string mm(double v) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.1f mm", 1e3 * v);
@@ -112,8 +118,11 @@ class Planner {
       try {
         Attempt a = attempt(speed);
         if (a.plan.feasible) return finish(std::move(a), t0);
+        stats_.window_rejections.push_back(speed_text(speed) + ": " +
+                                           a.plan.feasibility.describe());
         if (!infeasible) infeasible = std::move(a);
       } catch (const InputError& e) {
+        stats_.window_rejections.push_back(speed_text(speed) + ": " + e.what());
         if (!first_error) first_error = e;
       }
     }
@@ -151,7 +160,7 @@ class Planner {
       v.position = path[k];
       if (k + 1 == path.size()) v = to;
       route.vertices.push_back(v);
-      route.segments.push_back({0, 0.0});
+      route.segments.push_back({0, 0.0, true});
     }
   }
 
@@ -166,7 +175,7 @@ class Planner {
                        std::string("the ") + what + " run is blocked (nearest: " + near + ")");
     }
     route.vertices.push_back(to);
-    route.segments.push_back({0, duration});
+    route.segments.push_back({0, duration, true});
   }
 
   Attempt attempt(std::optional<double> speed) {
@@ -177,6 +186,8 @@ class Planner {
     double yaw = options_.yaw;
     Route route;
     route.vertices.push_back(vertex_of(0));
+    std::vector<std::size_t> waypoint_vertex{0};
+    std::size_t crossing_vertex = 0;
     std::vector<int> passage_segments;
     for (std::size_t i = 0; i + 1 < problem_.waypoints.size(); ++i) {
       const std::string from = waypoint_field(i), to = waypoint_field(i + 1);
@@ -200,16 +211,18 @@ class Planner {
         add_straight(route, entry, p.approach_duration, "approach");
         passage_segments.push_back(static_cast<int>(route.segments.size()));
         route.vertices.push_back(crossing);
-        route.segments.push_back({-1, -p.entry_time});
+        route.segments.push_back({-1, -p.entry_time, false});
         passage_segments.push_back(static_cast<int>(route.segments.size()));
         route.vertices.push_back(exit);
-        route.segments.push_back({-1, p.exit_time});
+        route.segments.push_back({-1, p.exit_time, false});
         add_straight(route, recovery, p.recovery_duration, "recovery");
+        crossing_vertex = route.vertices.size() - 3;
         add_leg(route, vertex_of(i + 1), "window (its recovery point)", to);
         plan.window = p;
       } else {
         add_leg(route, vertex_of(i + 1), from, to);
       }
+      waypoint_vertex.push_back(route.vertices.size() - 1);
     }
     // Corridors for every segment that is not a passage.
     const auto tc = Clock::now();
@@ -253,6 +266,12 @@ class Planner {
     plan.feasible = !options_.check_feasibility || plan.feasibility.feasible;
     stats_.stretches = plan.statistics.stretches;
     plan.piece_segment = safe.piece_segment;
+    const std::vector<double>& breaks = safe.position.breakpoints();
+    const auto time_of = [&](std::size_t vertex) {
+      return breaks[static_cast<std::size_t>(safe.vertex_waypoint[vertex])];
+    };
+    for (std::size_t v : waypoint_vertex) plan.waypoint_times.push_back(time_of(v));
+    if (plan.window) plan.window_time = time_of(crossing_vertex);
     plan.route = std::move(route);
 
     // Certified clearances.

@@ -60,10 +60,9 @@ SafeTrajectory plan_safe_trajectory(const Route& route, const SafeTrajectoryOpti
       trajectory::trapezoidal_durations(vertices, options.max_speed, options.max_acceleration);
   std::vector<Piece> pieces;
   for (int s = 0; s < segments; ++s) {
-    const double fixed = route.segments[static_cast<std::size_t>(s)].duration;
-    pieces.push_back(
-        {s, 0.0, 1.0,
-         fixed > 0.0 ? fixed : allocated[static_cast<std::size_t>(s)] * options.allocated_scale});
+    const RouteSegment& seg = route.segments[static_cast<std::size_t>(s)];
+    const double base = seg.duration > 0.0 ? seg.duration : allocated[static_cast<std::size_t>(s)];
+    pieces.push_back({s, 0.0, 1.0, seg.scaled ? base * options.allocated_scale : base});
   }
 
   SafeTrajectory out;

@@ -191,14 +191,14 @@ void require_passable(const Setup& s, const Window& w, const model::Vehicle& veh
   }
   if (c.predicted < options.gap) {
     const bool short_binds = c.cl_s <= c.cl_l;
-    throw InputError(
-        short_binds ? "window.short_side" : "window.long_side",
-        "impassable: at the best roll " + deg(c.phi) + " the vehicle's box (" +
-            mm(2.0 * s.shape.box_half_extents.x()) + " x " +
-            mm(2.0 * s.shape.box_half_extents.y()) + " x " + mm(h) + ") keeps " +
-            mm(short_binds ? c.cl_s : c.cl_l) + " per side across the " +
-            (short_binds ? "short side " + mm(w.short_side) : "long side " + mm(w.long_side)) +
-            ", less than the required gap " + mm(options.gap));
+    throw InputError(short_binds ? "window.short_side" : "window.long_side",
+                     "impassable: the vehicle's box (" + mm(2.0 * s.shape.box_half_extents.x()) +
+                         " x " + mm(2.0 * s.shape.box_half_extents.y()) + " x " + mm(h) +
+                         ") keeps at best " + mm(short_binds ? c.cl_s : c.cl_l) + " per side " +
+                         (short_binds ? "across the short side " + mm(w.short_side)
+                                      : "along the long side " + mm(w.long_side)) +
+                         " (rolled " + deg(c.phi) + ", rolls up to a tilt of " + deg(s.max_tilt) +
+                         " considered), less than the required gap " + mm(options.gap));
   }
 }
 

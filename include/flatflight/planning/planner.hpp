@@ -13,13 +13,14 @@
 //      (safe_trajectory.hpp); a waypoint's thrust direction is a fixed acceleration
 //      (thrust_direction.hpp).
 //   5. The flatness map's feasibility check; while it fails, every allocated duration is
-//      stretched (the window's passage, approach and recovery keep theirs) and 4 is redone.
+//      stretched (the window's passage keeps its own) and 4 is redone.
 //   6. Certified clearances: the centre to the world's obstacles over the whole flight, the
 //      box to the window's frame (the passage's box at its constant attitude, and the
 //      centre's distance to the bars minus the box's circumradius elsewhere).
 // Errors are InputError naming the field: "waypoints[i]", "obstacles[k]" (containing a
 // waypoint, or too close to it), "window.short_side" (impassable), "clearance", ...
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "flatflight/flatness/feasibility.hpp"
@@ -65,6 +66,8 @@ struct PlanStatistics {
   int pieces = 0;           // of the result
   int stretches = 0;        // feasibility stretches of the result
   int window_attempts = 0;  // passage speeds tried
+  // Why each passage speed before the chosen one was rejected ("2 m/s: ...").
+  std::vector<std::string> window_rejections;
   double seconds_path = 0.0, seconds_trajectory = 0.0, seconds_feasibility = 0.0,
          seconds_clearance = 0.0, seconds_total = 0.0;
 };
@@ -73,6 +76,8 @@ struct Plan {
   trajectory::PiecewisePolynomial trajectory;  // 4 axes: x, y, z, yaw (constant)
   Route route;                                 // the path's vertices, segments, corridors
   std::vector<int> piece_segment;              // route segment of each piece
+  std::vector<double> waypoint_times;          // s, when each waypoint is reached
+  double window_time = 0.0;                    // s, when the window's plane is crossed
   double clearance_required = 0.0;             // m, the centre's distance kept
   ClearanceBound clearance;  // centre to the world's obstacles (window bars excluded), m
   double radius = 0.0;       // the vehicle's planning sphere (m)

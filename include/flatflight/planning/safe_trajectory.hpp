@@ -41,6 +41,7 @@ struct RouteVertex {
 struct RouteSegment {
   int corridor = -1;      // index in Route::corridors; -1: a passage (never split)
   double duration = 0.0;  // s; 0: allocated (trapezoidal, from max_speed, max_acceleration)
+  bool scaled = true;     // SafeTrajectoryOptions::allocated_scale applies to it
 };
 
 struct Route {
@@ -52,7 +53,7 @@ struct Route {
 struct SafeTrajectoryOptions {
   double max_speed = 2.0;         // m/s, trapezoidal allocation of a segment's duration
   double max_acceleration = 2.0;  // m/s^2
-  double allocated_scale = 1.0;   // multiplies every allocated duration
+  double allocated_scale = 1.0;   // multiplies the duration of every `scaled` segment
   int max_pieces = 4000;
   int max_rounds = 40;
 };
