@@ -69,6 +69,18 @@ TEST(Window, FrameSurroundsTheOpening) {
   }
 }
 
+// Outside the passage any attitude must clear the frame: the bars are kept at the box's
+// circumradius + gap from the centre (more than the hummingbird's clearance).
+TEST(Window, BarsAreKeptAtTheBoxCircumradius) {
+  const model::Vehicle v = model::preset("hummingbird");
+  const std::vector<ConvexObstacle> bars = window_obstacles(slot(v, 0.04), v, 0.32);
+  ASSERT_EQ(bars.size(), 4u);
+  const Vector3d e(0.17 + 0.1016, 0.17 + 0.1016, 0.0425);
+  for (const ConvexObstacle& b : bars) EXPECT_NEAR(b.inflation, e.norm() + 0.005, 1e-12);
+  EXPECT_EQ(bars[2].name, "window.bars[2]");
+  EXPECT_NEAR(window_obstacles(slot(v, 0.04), v, 0.6)[0].inflation, 0.6, 1e-15);
+}
+
 TEST(Window, RollAlignsTheThinAxisWithTheShortSide) {
   const model::Vehicle v = model::preset("hummingbird");
   const Window w = slot(v, 0.04);
