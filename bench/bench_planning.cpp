@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "flatflight/model/presets.hpp"
+#include "flatflight/planning/example_worlds.hpp"
 #include "flatflight/planning/planner.hpp"
-#include "flatflight/planning/random_world.hpp"
 
 namespace {
 
@@ -98,20 +98,7 @@ BENCHMARK(BM_PlanRandomBoxWorlds)
 // passed at a chosen roll and speed, box certified against the frame.
 void BM_PlanNarrowWindow(benchmark::State& state) {
   const model::Vehicle vehicle = model::preset("hummingbird");
-  PlanningProblem p;
-  p.world.bounds = {Vector3d(-1, -3, 0), Vector3d(6, 3, 4)};
-  PlanningWaypoint start, goal;
-  start.position = Vector3d(0, 0, 1);
-  goal.position = Vector3d(5, 0, 1);
-  p.waypoints = {start, goal};
-  Window w;
-  w.centre = Vector3d(2, 0, 1.5);
-  w.normal = Vector3d(1, 0, 0);
-  w.long_axis = Vector3d(0, 1, 1).normalized();
-  w.short_side = vehicle.params().body_height + 0.04;
-  w.long_side = 0.8;
-  w.thickness = 0.05;
-  p.window = w;
+  const PlanningProblem p = slot_window_problem(vehicle.params().body_height + 0.04);
   Plan plan;
   for (auto _ : state) {
     plan = planning::plan(p, vehicle);

@@ -211,12 +211,7 @@ ClearanceBound certified_clearance(const trajectory::PiecewisePolynomial& positi
   }
   sample(position.start_time(pieces.back()) + position.duration(pieces.back()));
   double discarded = cap;  // smallest lower bound of the nodes dropped as unable to improve
-  for (int i : pieces) {
-    Node node;
-    node.polygon = control_polygon(position, i);
-    node.t0 = position.start_time(i);
-    node.t1 = node.t0 + position.duration(i);
-    node.piece = i;
+  const auto consider = [&](Node& node) {
     node.lower = bound(node);
     ++out.nodes;
     if (node.lower < upper - tolerance) {
@@ -224,6 +219,14 @@ ClearanceBound certified_clearance(const trajectory::PiecewisePolynomial& positi
     } else {
       discarded = std::min(discarded, node.lower);
     }
+  };
+  for (int i : pieces) {
+    Node node;
+    node.polygon = control_polygon(position, i);
+    node.t0 = position.start_time(i);
+    node.t1 = node.t0 + position.duration(i);
+    node.piece = i;
+    consider(node);
   }
   double lower = std::min(discarded, upper);
   while (!open.empty()) {
@@ -244,15 +247,7 @@ ClearanceBound certified_clearance(const trajectory::PiecewisePolynomial& positi
       h.piece = top.piece;
       sample(0.5 * (h.t0 + h.t1));
     }
-    for (Node& h : halves) {
-      h.lower = bound(h);
-      ++out.nodes;
-      if (h.lower < upper - tolerance) {
-        open.push(h);
-      } else {
-        discarded = std::min(discarded, h.lower);
-      }
-    }
+    for (Node& h : halves) consider(h);
     lower = std::min(discarded, upper);
   }
   if (open.empty()) lower = std::min(discarded, upper);

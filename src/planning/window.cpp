@@ -35,15 +35,13 @@ void require_positive(double v, const std::string& field, bool allow_zero = fals
   }
 }
 
-// One attitude for the passage, evaluated.
+// One attitude for the passage, evaluated: the passage's attitude, thrust and clearances.
 struct Candidate {
   bool valid = false;
-  double phi = 0.0, predicted = -std::numeric_limits<double>::infinity();
-  double tilt = 0.0, tau = 0.0;  // tau = u1 / m
-  bool level = false;
-  Vector3d b3 = Vector3d::UnitZ(), a = Vector3d::Zero();
-  Matrix3d R = Matrix3d::Identity();
-  double cl_s = 0.0, cl_l = 0.0, drift_s = 0.0, drift_l = 0.0, t_m2 = 0.0;
+  double tau = 0.0;   // u1 / m
+  double t_m2 = 0.0;  // the largest t^2 the box spends in the frame
+  WindowPassage p;
+  double score() const { return valid ? p.predicted_clearance : -1e300; }
 };
 
 struct Setup {
@@ -86,40 +84,46 @@ Setup setup_for(const Window& window, const model::Vehicle& vehicle,
 Candidate evaluate(const Setup& s, const Window& w, const model::Vehicle& vehicle, double phi,
                    bool level, double speed) {
   Candidate c;
-  c.phi = phi;
-  c.level = level;
+  WindowPassage& p = c.p;
+  p.speed = speed;
+  p.roll = phi;
+  p.yaw = s.yaw;
+  p.level_thrust = level;
   const WindowFrame& f = s.frame;
   const Vector3d e3 = Vector3d::UnitZ();
-  c.b3 = std::cos(phi) * s.u + std::sin(phi) * f.n.cross(s.u);
-  c.tilt = std::acos(std::clamp(c.b3.dot(e3), -1.0, 1.0));
-  if (c.tilt > s.max_tilt) return c;
+  const Vector3d b3 = std::cos(phi) * s.u + std::sin(phi) * f.n.cross(s.u);
+  p.thrust_direction = b3;
+  p.tilt = std::acos(std::clamp(b3.dot(e3), -1.0, 1.0));
+  if (p.tilt > s.max_tilt) return c;
   const double g = vehicle.gravity();
   if (level) {
-    c.tau = g / c.b3.dot(e3);
+    c.tau = g / b3.dot(e3);
   } else {
-    const double bs = c.b3.dot(f.s);
+    const double bs = b3.dot(f.s);
     if (std::abs(bs) < 1e-6) return c;
     c.tau = g * e3.dot(f.s) / bs;
   }
   if (!(c.tau > 1e-6 * g) || !std::isfinite(c.tau)) return c;
-  c.a = c.tau * c.b3 - g * e3;
+  p.thrust = vehicle.mass() * c.tau;
+  p.acceleration = c.tau * b3 - g * e3;
   flatness::FlatOutput flat;
-  flat.acceleration = c.a;
+  flat.acceleration = p.acceleration;
   flat.yaw = s.yaw;
   flatness::FlatState state;
   if (flatness::flat_state(flat, vehicle, state) != flatness::Singularity::kNone) return c;
-  c.R = state.R_WB;
-  const OrientedBox box{Vector3d::Zero(), c.R, s.shape.box_half_extents};
-  c.cl_s = 0.5 * w.short_side - box.support_radius(f.s);
-  c.cl_l = 0.5 * w.long_side - box.support_radius(f.l);
+  p.attitude = state.R_WB;
+  const OrientedBox box{Vector3d::Zero(), p.attitude, s.shape.box_half_extents};
+  p.short_clearance = 0.5 * w.short_side - box.support_radius(f.s);
+  p.long_clearance = 0.5 * w.long_side - box.support_radius(f.l);
   const double depth = 0.5 * w.thickness + box.support_radius(f.n);
-  const double a_n = c.a.dot(f.n);
+  const double a_n = p.acceleration.dot(f.n);
   const double t_in = time_to(-depth, speed, a_n), t_out = time_to(depth, speed, a_n);
   if (!std::isfinite(t_in) || !std::isfinite(t_out)) return c;
   c.t_m2 = std::max(t_in * t_in, t_out * t_out);
-  c.drift_s = 0.5 * std::abs(c.a.dot(f.s)) * c.t_m2;
-  c.drift_l = 0.5 * std::abs(c.a.dot(f.l)) * c.t_m2;
-  c.predicted = std::min(c.cl_s - 0.5 * c.drift_s, c.cl_l - 0.5 * c.drift_l);
+  p.drift_short = 0.5 * std::abs(p.acceleration.dot(f.s)) * c.t_m2;
+  p.drift_long = 0.5 * std::abs(p.acceleration.dot(f.l)) * c.t_m2;
+  p.predicted_clearance =
+      std::min(p.short_clearance - 0.5 * p.drift_short, p.long_clearance - 0.5 * p.drift_long);
   c.valid = true;
   return c;
 }
@@ -135,7 +139,7 @@ Candidate best_roll(const Setup& s, const Window& w, const model::Vehicle& vehic
     for (int k = 0; k <= kScan; ++k) {
       const double phi = -0.5 * pi + pi * k / kScan;
       const Candidate c = evaluate(s, w, vehicle, phi, level != 0, speed);
-      if (c.valid && c.predicted > local.predicted) {
+      if (c.score() > local.score()) {
         local = c;
         best_k = k;
       }
@@ -143,11 +147,10 @@ Candidate best_roll(const Setup& s, const Window& w, const model::Vehicle& vehic
     if (best_k < 0) continue;
     // Golden-section refinement on the bracket around the best sample.
     const double step = pi / kScan;
-    double lo = local.phi - step, hi = local.phi + step;
+    double lo = local.p.roll - step, hi = local.p.roll + step;
     const double r = 0.5 * (std::sqrt(5.0) - 1.0);
     const auto value = [&](double phi) {
-      const Candidate c = evaluate(s, w, vehicle, phi, level != 0, speed);
-      return c.valid ? c.predicted : -std::numeric_limits<double>::infinity();
+      return evaluate(s, w, vehicle, phi, level != 0, speed).score();
     };
     double x1 = hi - r * (hi - lo), x2 = lo + r * (hi - lo);
     double f1 = value(x1), f2 = value(x2);
@@ -167,8 +170,8 @@ Candidate best_roll(const Setup& s, const Window& w, const model::Vehicle& vehic
       }
     }
     const Candidate refined = evaluate(s, w, vehicle, 0.5 * (lo + hi), level != 0, speed);
-    if (refined.valid && refined.predicted > local.predicted) local = refined;
-    if (local.predicted > best.predicted) best = local;
+    if (refined.score() > local.score()) local = refined;
+    if (local.score() > best.score()) best = local;
   }
   return best;
 }
@@ -189,16 +192,17 @@ void require_passable(const Setup& s, const Window& w, const model::Vehicle& veh
                                               deg(s.max_tilt) +
                                               " holds a thrust that passes the opening");
   }
-  if (c.predicted < options.gap) {
-    const bool short_binds = c.cl_s <= c.cl_l;
-    throw InputError(short_binds ? "window.short_side" : "window.long_side",
-                     "impassable: the vehicle's box (" + mm(2.0 * s.shape.box_half_extents.x()) +
-                         " x " + mm(2.0 * s.shape.box_half_extents.y()) + " x " + mm(h) +
-                         ") keeps at best " + mm(short_binds ? c.cl_s : c.cl_l) + " per side " +
-                         (short_binds ? "across the short side " + mm(w.short_side)
-                                      : "along the long side " + mm(w.long_side)) +
-                         " (rolled " + deg(c.phi) + ", rolls up to a tilt of " + deg(s.max_tilt) +
-                         " considered), less than the required gap " + mm(options.gap));
+  if (c.p.predicted_clearance < options.gap) {
+    const bool short_binds = c.p.short_clearance <= c.p.long_clearance;
+    throw InputError(
+        short_binds ? "window.short_side" : "window.long_side",
+        "impassable: the vehicle's box (" + mm(2.0 * s.shape.box_half_extents.x()) + " x " +
+            mm(2.0 * s.shape.box_half_extents.y()) + " x " + mm(h) + ") keeps at best " +
+            mm(short_binds ? c.p.short_clearance : c.p.long_clearance) + " per side " +
+            (short_binds ? "across the short side " + mm(w.short_side)
+                         : "along the long side " + mm(w.long_side)) +
+            " (rolled " + deg(c.p.roll) + ", rolls up to a tilt of " + deg(s.max_tilt) +
+            " considered), less than the required gap " + mm(options.gap));
   }
 }
 
@@ -261,34 +265,21 @@ WindowPassage design_window_passage(const Window& window, const model::Vehicle& 
   }
   require_passable(s, window, vehicle, options);
   const Candidate c = best_roll(s, window, vehicle, speed);
-  if (!c.valid || c.predicted < options.gap) {
-    throw InputError("window.speed", "at " + fmt("%.3g m/s", speed) +
-                                         " the drift in the frame leaves " +
-                                         mm(c.valid ? c.predicted : 0.0) + ", less than the gap " +
-                                         mm(options.gap) + ": pass faster");
+  if (c.score() < options.gap) {
+    throw InputError("window.speed",
+                     "at " + fmt("%.3g m/s", speed) + " the drift in the frame leaves " +
+                         mm(c.valid ? c.p.predicted_clearance : 0.0) + ", less than the gap " +
+                         mm(options.gap) + ": pass faster");
   }
   const WindowFrame& f = s.frame;
-  WindowPassage p;
-  p.speed = speed;
-  p.roll = c.phi;
-  p.tilt = c.tilt;
-  p.yaw = s.yaw;
-  p.thrust = vehicle.mass() * c.tau;
-  p.thrust_direction = c.b3;
-  p.acceleration = c.a;
-  p.attitude = c.R;
-  p.level_thrust = c.level;
-  p.short_clearance = c.cl_s;
-  p.long_clearance = c.cl_l;
-  p.drift_short = c.drift_s;
-  p.drift_long = c.drift_l;
-  p.predicted_clearance = c.predicted;
+  WindowPassage p = c.p;
+  const Vector3d& a = p.acceleration;
   // Centre the drift a t^2 / 2 (t^2 up to t_m2) in the opening.
-  p.crossing = window.centre - 0.25 * c.t_m2 * (c.a.dot(f.s) * f.s + c.a.dot(f.l) * f.l);
+  p.crossing = window.centre - 0.25 * c.t_m2 * (a.dot(f.s) * f.s + a.dot(f.l) * f.l);
   p.crossing_velocity = speed * f.n;
   p.handover = std::max(clearance, s.shape.box_circumradius() + options.gap) + handover_extra;
   const double depth = 0.5 * window.thickness + p.handover;
-  const double a_n = c.a.dot(f.n);
+  const double a_n = a.dot(f.n);
   p.entry_time = time_to(-depth, speed, a_n);
   p.exit_time = time_to(depth, speed, a_n);
   if (!std::isfinite(p.entry_time) || !std::isfinite(p.exit_time)) {
@@ -297,8 +288,8 @@ WindowPassage design_window_passage(const Window& window, const model::Vehicle& 
   }
   p.entry = p.position(p.entry_time);
   p.exit = p.position(p.exit_time);
-  p.entry_velocity = p.crossing_velocity + c.a * p.entry_time;
-  p.exit_velocity = p.crossing_velocity + c.a * p.exit_time;
+  p.entry_velocity = p.crossing_velocity + a * p.entry_time;
+  p.exit_velocity = p.crossing_velocity + a * p.exit_time;
   if (!std::isfinite(options.approach_acceleration) || !(options.approach_acceleration > 0.0)) {
     throw InputError("window.approach_acceleration", "must be a positive number (m/s^2)");
   }
@@ -319,17 +310,17 @@ std::vector<double> window_speeds(const Window& window, const model::Vehicle& ve
   require_passable(s, window, vehicle, options);
   if (options.speed > 0.0) return {options.speed};
   const double fastest = std::min(options.max_speed, vehicle.params().limits.max_speed);
-  const double still = best_roll(s, window, vehicle, 1e9).predicted;
-  std::vector<double> good, fallback;
+  const double still = best_roll(s, window, vehicle, 1e9).score();
+  std::vector<double> good;
   std::vector<std::pair<double, double>> rest;  // (predicted, speed)
   for (double v : {0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0}) {
     if (v > fastest) break;
     const Candidate c = best_roll(s, window, vehicle, v);
-    if (!c.valid || c.predicted < options.gap) continue;
-    if (c.predicted >= 0.8 * still) {
+    if (c.score() < options.gap) continue;
+    if (c.score() >= 0.8 * still) {
       good.push_back(v);
     } else {
-      rest.push_back({c.predicted, v});
+      rest.push_back({c.score(), v});
     }
   }
   std::sort(rest.begin(), rest.end(), [](const auto& x, const auto& y) { return x > y; });

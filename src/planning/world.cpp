@@ -135,21 +135,6 @@ VehicleShape vehicle_shape(const model::Vehicle& vehicle) {
   return s;
 }
 
-ConvexObstacle make_obstacle(const AlignedBox& box, double inflation, std::string name) {
-  ConvexObstacle o;
-  o.name = std::move(name);
-  const auto v = box.vertices();
-  o.vertices.assign(v.begin(), v.end());
-  for (int d = 0; d < 3; ++d) {
-    o.faces.push_back({Vector3d::Unit(d), box.max[d]});
-    o.faces.push_back({-Vector3d::Unit(d), -box.min[d]});
-  }
-  o.aabb = box;
-  o.inflation = inflation;
-  o.is_box = true;
-  return o;
-}
-
 ConvexObstacle make_obstacle(const OrientedBox& box, double inflation, std::string name) {
   ConvexObstacle o;
   o.name = std::move(name);
@@ -162,6 +147,22 @@ ConvexObstacle make_obstacle(const OrientedBox& box, double inflation, std::stri
   }
   o.aabb = bounding_box(o.vertices);
   o.inflation = inflation;
+  return o;
+}
+
+ConvexObstacle make_obstacle(const AlignedBox& box, double inflation, std::string name) {
+  ConvexObstacle o =
+      make_obstacle(OrientedBox{box.centre(), Matrix3d::Identity(), 0.5 * box.size()}, inflation,
+                    std::move(name));
+  // The box's own corners and faces, not the centre +- half size (which can differ by ulps).
+  const auto v = box.vertices();
+  o.vertices.assign(v.begin(), v.end());
+  for (int d = 0; d < 3; ++d) {
+    o.faces[static_cast<std::size_t>(2 * d)].offset = box.max[d];
+    o.faces[static_cast<std::size_t>(2 * d + 1)].offset = -box.min[d];
+  }
+  o.aabb = box;
+  o.is_box = true;
   return o;
 }
 

@@ -3,9 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "flatflight/error.hpp"
+#include "flatflight/planning/example_worlds.hpp"
 #include "flatflight/planning/path.hpp"
-#include "flatflight/planning/random_world.hpp"
 #include "independent.hpp"
+#include "scenes.hpp"
 
 namespace flatflight::planning {
 namespace {
@@ -87,20 +88,16 @@ TEST(Path, BlockedStartNamesTheObstacle) {
   w.obstacles.push_back(AlignedBox{Vector3d(0.5, 0.5, 0.5), Vector3d(1.5, 1.5, 1.5)});
   const ObstacleSet obstacles(w, 0.2, 0.1);
   PathPlanner planner(obstacles);
-  try {
-    planner.find(Vector3d(1, 1, 1), Vector3d(9, 8, 2), "waypoints[0]", "waypoints[1]");
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "obstacles[3]");
-    EXPECT_NE(std::string(e.what()).find("contains waypoints[0]"), std::string::npos) << e.what();
-  }
-  try {  // within the clearance but outside the box
-    planner.find(Vector3d(1.6, 1, 1), Vector3d(9, 8, 2), "waypoints[0]", "waypoints[1]");
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "obstacles[3]");
-    EXPECT_NE(std::string(e.what()).find("closer than the clearance"), std::string::npos);
-  }
+  const auto find_from = [&](const Vector3d& start) {
+    return test::input_error(
+        [&] { planner.find(start, Vector3d(9, 8, 2), "waypoints[0]", "waypoints[1]"); });
+  };
+  test::Thrown e = find_from(Vector3d(1, 1, 1));
+  EXPECT_EQ(e.field, "obstacles[3]");
+  EXPECT_NE(e.what.find("contains waypoints[0]"), std::string::npos) << e.what;
+  e = find_from(Vector3d(1.6, 1, 1));  // within the clearance but outside the box
+  EXPECT_EQ(e.field, "obstacles[3]");
+  EXPECT_NE(e.what.find("closer than the clearance"), std::string::npos) << e.what;
 }
 
 // The goal sits in a closed shell of six boxes: no path, and the goal is named.
@@ -108,26 +105,13 @@ TEST(Path, UnreachableGoalNamesTheGoal) {
   World w;
   w.bounds = {Vector3d(0, 0, 0), Vector3d(10, 10, 6)};
   const Vector3d c(7, 7, 3);
-  for (int d = 0; d < 3; ++d) {
-    for (double side : {-1.0, 1.0}) {
-      Vector3d lo = c.array() - 1.6, hi = c.array() + 1.6;
-      if (side < 0)
-        hi[d] = c[d] - 1.4;
-      else
-        lo[d] = c[d] + 1.4;
-      w.obstacles.push_back(AlignedBox{lo, hi});
-    }
-  }
+  for (const AlignedBox& b : test::box_shell(c, 1.4, 1.6, w.bounds)) w.obstacles.push_back(b);
   const ObstacleSet obstacles(w, 0.2, 0.1);
   PathPlanner planner(obstacles);
-  try {
-    planner.find(Vector3d(1, 1, 1), c, "waypoints[0]", "waypoints[1]");
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "waypoints[1]");
-    EXPECT_NE(std::string(e.what()).find("cannot be reached from waypoints[0]"), std::string::npos)
-        << e.what();
-  }
+  const test::Thrown e = test::input_error(
+      [&] { planner.find(Vector3d(1, 1, 1), c, "waypoints[0]", "waypoints[1]"); });
+  EXPECT_EQ(e.field, "waypoints[1]");
+  EXPECT_NE(e.what.find("cannot be reached from waypoints[0]"), std::string::npos) << e.what;
 }
 
 TEST(Path, OutsideTheRegionIsAnError) {
@@ -135,12 +119,10 @@ TEST(Path, OutsideTheRegionIsAnError) {
   w.bounds = {Vector3d(0, 0, 0), Vector3d(10, 10, 3)};
   const ObstacleSet obstacles(w, 0.2, 0.1);
   PathPlanner planner(obstacles);
-  try {
-    planner.find(Vector3d(0.05, 1, 1), Vector3d(9, 8, 2), "waypoints[0]", "waypoints[1]");
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "waypoints[0]");
-  }
+  EXPECT_EQ(test::input_error([&] {
+              planner.find(Vector3d(0.05, 1, 1), Vector3d(9, 8, 2), "waypoints[0]", "waypoints[1]");
+            }).field,
+            "waypoints[0]");
 }
 
 }  // namespace

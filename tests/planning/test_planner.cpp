@@ -6,9 +6,10 @@
 #include "flatflight/error.hpp"
 #include "flatflight/flatness/flatness_map.hpp"
 #include "flatflight/model/presets.hpp"
+#include "flatflight/planning/example_worlds.hpp"
 #include "flatflight/planning/planner.hpp"
-#include "flatflight/planning/random_world.hpp"
 #include "independent.hpp"
+#include "scenes.hpp"
 
 namespace flatflight::planning {
 namespace {
@@ -155,13 +156,8 @@ TEST(Planner, ThrustDirectionAtAWaypointIsMet) {
   EXPECT_GE(plan.clearance.lower, plan.clearance_required);
 }
 
-std::string error_field(const PlanningProblem& problem, const char* vehicle = "hummingbird") {
-  try {
-    plan(problem, model::preset(vehicle));
-  } catch (const InputError& e) {
-    return e.field();
-  }
-  return "";
+std::string error_field(const PlanningProblem& problem) {
+  return test::input_error([&] { plan(problem, model::preset("hummingbird")); }).field;
 }
 
 TEST(Planner, BadInputGetsOneClearError) {
@@ -185,19 +181,9 @@ TEST(Planner, BadInputGetsOneClearError) {
   // The goal walled in by a box shell: unreachable.
   p = base;
   const Vector3d c(7.5, 3, 2);
-  for (int d = 0; d < 3; ++d) {
-    for (double side : {-1.0, 1.0}) {
-      Vector3d lo = c.array() - 1.8, hi = c.array() + 1.8;
-      if (side < 0)
-        hi[d] = c[d] - 1.5;
-      else
-        lo[d] = c[d] + 1.5;
-      lo = lo.cwiseMax(p.world.bounds.min);
-      hi = hi.cwiseMin(p.world.bounds.max);
-      p.world.obstacles.push_back(AlignedBox{lo, hi});
-    }
+  for (const AlignedBox& b : test::box_shell(c, 1.5, 1.8, p.world.bounds)) {
+    p.world.obstacles.push_back(b);
   }
-  p.world.bounds.max.z() = 4.0;
   p.waypoints[1].position = c;
   EXPECT_EQ(error_field(p), "waypoints[1]");
 

@@ -7,6 +7,7 @@
 #include "flatflight/model/presets.hpp"
 #include "flatflight/planning/thrust_direction.hpp"
 #include "independent.hpp"
+#include "scenes.hpp"
 
 namespace flatflight::planning {
 namespace {
@@ -41,12 +42,7 @@ TEST(ThrustDirection, LevelFlightAndGivenThrust) {
 TEST(ThrustDirection, ErrorsNameTheField) {
   const model::Vehicle v = model::preset("crazyflie");
   const auto field = [&](const Vector3d& d, std::optional<double> u1) {
-    try {
-      thrust_acceleration(d, u1, v, "waypoints[2]");
-    } catch (const InputError& e) {
-      return e.field();
-    }
-    return std::string();
+    return test::input_error([&] { thrust_acceleration(d, u1, v, "waypoints[2]"); }).field;
   };
   EXPECT_EQ(field(Vector3d(0, 0, 0), std::nullopt), "waypoints[2].thrust_direction");
   EXPECT_EQ(field(Vector3d(1, 0, 0), std::nullopt), "waypoints[2].thrust_direction");
@@ -56,12 +52,10 @@ TEST(ThrustDirection, ErrorsNameTheField) {
             "waypoints[2].thrust");
   EXPECT_EQ(field(Vector3d(1, 0, 0), 0.5), "");
   trajectory::MinimumDerivativeProblem acc(2, Eigen::MatrixXd::Random(3, 3), {1.0, 1.0});
-  try {
-    fix_thrust_direction(acc, 1, Vector3d(0, 0, 1), std::nullopt, v, "waypoints[1]");
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "waypoints[1].thrust_direction");
-  }
+  EXPECT_EQ(test::input_error([&] {
+              fix_thrust_direction(acc, 1, Vector3d(0, 0, 1), std::nullopt, v, "waypoints[1]");
+            }).field,
+            "waypoints[1].thrust_direction");
 }
 
 // Solved minimum snap and minimum jerk problems meet the direction to 1e-9 at the waypoint.

@@ -8,43 +8,23 @@
 #include "flatflight/error.hpp"
 #include "flatflight/flatness/flatness_map.hpp"
 #include "flatflight/model/presets.hpp"
+#include "flatflight/planning/example_worlds.hpp"
 #include "flatflight/planning/planner.hpp"
 #include "independent.hpp"
+#include "scenes.hpp"
 
 namespace flatflight::planning {
 namespace {
 
-// A slot rolled 45 degrees about +x: its short side along (0, -1, 1) / sqrt 2, centred at
-// (2, 0, 1.5), the short side `extra` more than the vehicle's body height.
+// The example slot (example_worlds.hpp), its short side `extra` more than the vehicle's
+// body height.
 Window slot(const model::Vehicle& v, double extra, double long_side = 0.8) {
-  Window w;
-  w.centre = Vector3d(2, 0, 1.5);
-  w.normal = Vector3d(1, 0, 0);
-  w.long_axis = Vector3d(0, 1, 1).normalized();
-  w.short_side = v.params().body_height + extra;
-  w.long_side = long_side;
-  w.thickness = 0.05;
-  return w;
+  return *slot_window_problem(v.params().body_height + extra, long_side).window;
 }
 
 PlanningProblem through(const Window& w, bool wall) {
-  PlanningProblem p;
-  p.world.bounds = {Vector3d(-1, -3, 0), Vector3d(6, 3, 4)};
-  PlanningWaypoint a, b;
-  a.position = Vector3d(0, 0, 1.0);
-  b.position = Vector3d(5, 0, 1.0);
-  p.waypoints = {a, b};
+  PlanningProblem p = slot_window_problem(w.short_side, w.long_side, wall);
   p.window = w;
-  if (wall) {  // a wall at the frame's plane with a square hole around the frame
-    const double x0 = w.centre.x() - 0.02, x1 = w.centre.x() + 0.02, h = 0.75;
-    const Vector3d& c = w.centre;
-    p.world.obstacles.push_back(AlignedBox{Vector3d(x0, -3, 0), Vector3d(x1, c.y() - h, 4)});
-    p.world.obstacles.push_back(AlignedBox{Vector3d(x0, c.y() + h, 0), Vector3d(x1, 3, 4)});
-    p.world.obstacles.push_back(
-        AlignedBox{Vector3d(x0, c.y() - h, 0), Vector3d(x1, c.y() + h, c.z() - h)});
-    p.world.obstacles.push_back(
-        AlignedBox{Vector3d(x0, c.y() - h, c.z() + h), Vector3d(x1, c.y() + h, 4)});
-  }
   return p;
 }
 
@@ -161,12 +141,8 @@ TEST(Window, PassageKeepsTheBoxClearOfTheFrame) {
 }
 
 std::pair<std::string, std::string> error_of(const Window& w, const model::Vehicle& v) {
-  try {
-    plan(through(w, false), v);
-  } catch (const InputError& e) {
-    return {e.field(), e.what()};
-  }
-  return {"", ""};
+  const test::Thrown e = test::input_error([&] { plan(through(w, false), v); });
+  return {e.field, e.what};
 }
 
 TEST(Window, ImpassableOpeningsAreReportedWithTheNumbers) {

@@ -7,6 +7,7 @@
 #include "flatflight/model/presets.hpp"
 #include "flatflight/planning/world.hpp"
 #include "independent.hpp"
+#include "scenes.hpp"
 
 namespace flatflight::planning {
 namespace {
@@ -18,12 +19,7 @@ World small_world() {
 }
 
 std::string field_of(const World& w, double clearance = 0.5, double radius = 0.3) {
-  try {
-    ObstacleSet s(w, clearance, radius);
-  } catch (const InputError& e) {
-    return e.field();
-  }
-  return "";
+  return test::input_error([&] { ObstacleSet s(w, clearance, radius); }).field;
 }
 
 TEST(World, ValidationNamesTheField) {
@@ -111,12 +107,8 @@ TEST(World, VehicleShapes) {
   EXPECT_NEAR(c.box_half_extents.z(), 0.029 / 2, 1e-12);
   model::VehicleParams p = model::preset_params("crazyflie");
   p.body_height = 0.0;
-  try {
-    vehicle_shape(model::Vehicle(p));
-    FAIL() << "no error";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.field(), "vehicle.body_height");
-  }
+  EXPECT_EQ(test::input_error([&] { vehicle_shape(model::Vehicle(p)); }).field,
+            "vehicle.body_height");
 }
 
 TEST(World, SegmentClearIsExact) {

@@ -41,7 +41,8 @@ struct PathStatistics {
   int raw_vertices = 0;     // grid path length before shortening, all legs
 };
 
-// The grid once for all legs of a flight.
+// The grid once for all legs of a flight. It keeps a reference to `obstacles`, which must
+// outlive it; obstacles added to the set afterwards are not in the grid.
 class PathPlanner {
  public:
   PathPlanner(const ObstacleSet& obstacles, const PathOptions& options = {});
