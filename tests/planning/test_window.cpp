@@ -140,6 +140,46 @@ TEST(Window, PassageKeepsTheBoxClearOfTheFrame) {
   }
 }
 
+// Windows facing other ways: normal at a heading and elevation, the long side rolled from
+// the horizontal; flown through by the crazyflie, checked as above.
+TEST(Window, OtherOrientationsArePassedClear) {
+  const model::Vehicle v = model::preset("crazyflie");
+  struct Case {
+    double heading, elevation, roll;  // degrees
+  };
+  for (const Case c : {Case{30, 0, 45}, Case{-45, -10, 20}, Case{180, 10, 0}, Case{90, 0, 60}}) {
+    SCOPED_TRACE(std::to_string(c.heading) + " " + std::to_string(c.elevation) + " " +
+                 std::to_string(c.roll));
+    const double h = c.heading * std::numbers::pi / 180, e = c.elevation * std::numbers::pi / 180,
+                 r = c.roll * std::numbers::pi / 180;
+    const Vector3d n(std::cos(e) * std::cos(h), std::cos(e) * std::sin(h), std::sin(e));
+    const Vector3d up = (Vector3d::UnitZ() - n.z() * n).normalized();
+    Window w;
+    w.centre = Vector3d(0, 0, 2);
+    w.normal = n;
+    w.long_axis = std::cos(r) * n.cross(up) + std::sin(r) * up;
+    w.short_side = v.params().body_height + 0.03;
+    w.long_side = 0.3;
+    w.thickness = 0.04;
+    PlanningProblem problem;
+    problem.world.bounds = {Vector3d(-5, -5, 0), Vector3d(5, 5, 4)};
+    PlanningWaypoint a, b;
+    a.position = w.centre - 3.0 * n + Vector3d(0, 0, -0.5);
+    b.position = w.centre + 3.0 * n + Vector3d(0, 0, 0.5);
+    problem.waypoints = {a, b};
+    problem.window = w;
+    const Plan plan = planning::plan(problem, v);
+    EXPECT_TRUE(plan.feasible) << plan.feasibility.describe();
+    double at = 0.0;
+    const double gap = sampled_box_gap(plan, w, v, 1e-3, at);
+    EXPECT_GE(gap, 0.005);
+    EXPECT_GE(plan.window_clearance.lower, 0.005);
+    const Eigen::VectorXd acc = plan.trajectory.evaluate(plan.window_time, 2);
+    const Vector3d thrust = acc.head<3>() + v.gravity() * Vector3d::UnitZ();
+    EXPECT_LT((thrust.normalized() - plan.window->thrust_direction).norm(), 1e-9);
+  }
+}
+
 std::pair<std::string, std::string> error_of(const Window& w, const model::Vehicle& v) {
   const test::Thrown e = test::input_error([&] { plan(through(w, false), v); });
   return {e.field, e.what};

@@ -24,7 +24,7 @@ struct PathOptions {
   // max_cells_auto)).
   double resolution = 0.0;
   long max_cells_auto = 300'000;
-  long max_cells = 20'000'000;  // larger grids are refused (InputError "resolution")
+  long max_cells = 8'000'000;  // larger grids are refused (InputError "resolution")
   // Distance kept on top of each obstacle's inflation (m); 0: automatic, resolution / 2.
   double slack = 0.0;
   // Weighted A*: f = g + weight * h. The grid path is at most `weight` times the shortest

@@ -91,6 +91,6 @@ ClearanceBound certified_clearance(const trajectory::PiecewisePolynomial& positi
                                    std::span<const int> obstacle_ids,
                                    std::span<const Vector3d> body_offsets = {},
                                    double tolerance = 1e-4, double cap = 1e3,
-                                   long max_nodes = 1'000'000);
+                                   long max_nodes = 100'000);
 
 }  // namespace flatflight::planning
