@@ -9,21 +9,10 @@
 #include <string>
 
 #include "flatflight/error.hpp"
+#include "text.hpp"
 
 namespace flatflight::planning {
 namespace {
-
-std::string metres(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g m", v);
-  return buf;
-}
-
-std::string point_text(const Vector3d& p) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "(%.4g, %.4g, %.4g)", p.x(), p.y(), p.z());
-  return buf;
-}
 
 // Octile distance in 3D: the length of the shortest 26-connected route without obstacles.
 double octile(const Vector3d& d) {
@@ -45,18 +34,19 @@ struct Open {
 void require_clear(const ObstacleSet& obstacles, const Vector3d& p, const std::string& field) {
   if (!p.allFinite()) throw InputError(field, "must be finite numbers");
   if (!obstacles.region().contains(p)) {
-    throw InputError(field, point_text(p) +
+    throw InputError(field, detail::point(p) +
                                 " is outside the bounds shrunk by the vehicle's radius, " +
-                                point_text(obstacles.region().min) + " to " +
-                                point_text(obstacles.region().max));
+                                detail::point(obstacles.region().min) + " to " +
+                                detail::point(obstacles.region().max));
   }
   const ObstacleSet::Nearest n = obstacles.nearest(p);
   if (n.obstacle >= 0 && n.margin < 0.0) {
     const ConvexObstacle& o = obstacles.obstacles()[static_cast<std::size_t>(n.obstacle)];
-    const std::string where =
-        n.distance == 0.0 ? "contains " + field + " " + point_text(p)
-                          : "is " + metres(n.distance) + " from " + field + " " + point_text(p) +
-                                ", closer than the clearance " + metres(o.inflation);
+    const std::string where = n.distance == 0.0
+                                  ? "contains " + field + " " + detail::point(p)
+                                  : "is " + detail::metres(n.distance) + " from " + field + " " +
+                                        detail::point(p) + ", closer than the clearance " +
+                                        detail::metres(o.inflation);
     throw InputError(o.name, where);
   }
 }
@@ -116,7 +106,7 @@ PathPlanner::PathPlanner(const ObstacleSet& obstacles, const PathOptions& option
   const auto count = [&](double extent) { return std::max(1.0, std::ceil(extent / res)); };
   const double cells = count(size.x()) * count(size.y()) * count(size.z());
   if (cells > static_cast<double>(options.max_cells)) {
-    throw InputError("resolution", metres(res) + " gives " + std::to_string(cells) +
+    throw InputError("resolution", detail::metres(res) + " gives " + std::to_string(cells) +
                                        " grid cells, more than the limit " +
                                        std::to_string(options.max_cells));
   }
@@ -257,8 +247,9 @@ std::vector<Vector3d> PathPlanner::find(const Vector3d& start, const Vector3d& g
     return raw_;
   }
   const std::string unreachable = "cannot be reached from " + start_field + " with the clearance " +
-                                  metres(obstacles_->clearance()) + " (grid resolution " +
-                                  metres(res) + ", corridor slack " + metres(slack) + ")";
+                                  detail::metres(obstacles_->clearance()) + " (grid resolution " +
+                                  detail::metres(res) + ", corridor slack " +
+                                  detail::metres(slack) + ")";
   const std::vector<long> sources = entry_cells(start, start_extra);
   const std::vector<long> targets = entry_cells(goal, goal_extra);
   if (sources.empty()) {

@@ -10,6 +10,7 @@
 
 #include "flatflight/error.hpp"
 #include "flatflight/planning/thrust_direction.hpp"
+#include "text.hpp"
 
 namespace flatflight::planning {
 namespace {
@@ -22,18 +23,6 @@ double seconds_since(Clock::time_point t0) {
 
 std::string waypoint_field(std::size_t i) {
   return "waypoints[" + std::to_string(i) + "]";
-}
-
-std::string speed_text(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.3g m/s", v);
-  return buf;
-}
-
-std::string mm(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.1f mm", 1e3 * v);
-  return buf;
 }
 
 trajectory::PiecewisePolynomial with_constant_yaw(const trajectory::PiecewisePolynomial& position,
@@ -118,11 +107,11 @@ class Planner {
       try {
         Attempt a = attempt(speed);
         if (a.plan.feasible) return finish(std::move(a), t0);
-        stats_.window_rejections.push_back(speed_text(speed) + ": " +
+        stats_.window_rejections.push_back(detail::speed(speed) + ": " +
                                            a.plan.feasibility.describe());
         if (!infeasible) infeasible = std::move(a);
       } catch (const InputError& e) {
-        stats_.window_rejections.push_back(speed_text(speed) + ": " + e.what());
+        stats_.window_rejections.push_back(detail::speed(speed) + ": " + e.what());
         if (!first_error) first_error = e;
       }
     }
@@ -171,8 +160,9 @@ class Planner {
       std::string near = "the bounds";
       const ObstacleSet::Nearest n = obstacles_.nearest(0.5 * (from + to.position));
       if (n.obstacle >= 0) near = obstacles_.obstacles()[static_cast<std::size_t>(n.obstacle)].name;
-      throw InputError("window",
-                       std::string("the ") + what + " run is blocked (nearest: " + near + ")");
+      throw InputError(std::string("window.") + what,
+                       "the straight run from " + detail::point(from) + " to " +
+                           detail::point(to.position) + " is blocked (nearest: " + near + ")");
     }
     route.vertices.push_back(to);
     route.segments.push_back({0, duration, true});
@@ -197,7 +187,7 @@ class Planner {
         yaw = p.yaw;
         RouteVertex approach, entry, crossing, exit, recovery;
         approach.position = p.approach;
-        add_leg(route, approach, from, "window (its approach point)");
+        add_leg(route, approach, from, "window.approach");
         const auto fixed_state = [&](const Vector3d& x, const Vector3d& v) {
           RouteVertex r;
           r.position = x;
@@ -217,7 +207,7 @@ class Planner {
         route.segments.push_back({-1, p.exit_time, false});
         add_straight(route, recovery, p.recovery_duration, "recovery");
         crossing_vertex = route.vertices.size() - 3;
-        add_leg(route, vertex_of(i + 1), "window (its recovery point)", to);
+        add_leg(route, vertex_of(i + 1), "window.recovery", to);
         plan.window = p;
       } else {
         add_leg(route, vertex_of(i + 1), from, to);
@@ -249,8 +239,8 @@ class Planner {
         throw InputError("trajectory", "no minimum-snap trajectory inside the corridors within " +
                                            std::to_string(topt.max_pieces) + " pieces and " +
                                            std::to_string(topt.max_rounds) +
-                                           " rounds (worst corridor margin " + mm(safe.min_margin) +
-                                           ")");
+                                           " rounds (worst corridor margin " +
+                                           detail::mm(safe.min_margin) + ")");
       }
       plan.trajectory = with_constant_yaw(safe.position, yaw);
       plan.statistics.stretches = stretch;
@@ -291,9 +281,9 @@ class Planner {
       // Only the window's passage is outside the corridors.
       const ConvexObstacle& o =
           obstacles_.obstacles()[static_cast<std::size_t>(std::max(plan.clearance.obstacle, 0))];
-      throw InputError(o.name, "comes within " + mm(plan.clearance.lower) +
+      throw InputError(o.name, "comes within " + detail::mm(plan.clearance.lower) +
                                    " of the window's passage, closer than the clearance " +
-                                   mm(clearance_));
+                                   detail::mm(clearance_));
     }
     if (plan.window) window_clearance(out, safe.position);
     stats_.seconds_clearance += seconds_since(tk);
@@ -335,8 +325,8 @@ class Planner {
     plan.window_clearance = w;
     if (w.lower < options_.window.gap) {
       throw InputError("window", "the certified distance from the vehicle's box to the frame is " +
-                                     mm(w.lower) + ", less than the gap " +
-                                     mm(options_.window.gap));
+                                     detail::mm(w.lower) + ", less than the gap " +
+                                     detail::mm(options_.window.gap));
     }
   }
 

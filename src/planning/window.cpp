@@ -10,23 +10,12 @@
 
 #include "flatflight/error.hpp"
 #include "flatflight/flatness/flatness_map.hpp"
+#include "text.hpp"
 
 namespace flatflight::planning {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string fmt(const char* format, double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
-std::string mm(double v) {
-  return fmt("%.1f mm", 1e3 * v);
-}
-std::string deg(double v) {
-  return fmt("%.1f deg", v * 180.0 / std::numbers::pi);
-}
 
 void require_positive(double v, const std::string& field, bool allow_zero = false) {
   if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0)) {
@@ -182,27 +171,29 @@ void require_passable(const Setup& s, const Window& w, const model::Vehicle& veh
   const double h = 2.0 * s.shape.box_half_extents.z();
   if (w.short_side <= h) {
     throw InputError("window.short_side", "impassable: the opening's short side " +
-                                              mm(w.short_side) +
+                                              detail::mm(w.short_side) +
                                               " is not more than the vehicle's body height " +
-                                              mm(h) + ", so no attitude passes");
+                                              detail::mm(h) + ", so no attitude passes");
   }
   const Candidate c = best_roll(s, w, vehicle, 1e9);  // no time in the frame: no drift
   if (!c.valid) {
     throw InputError("window.short_side", "impassable: no roll within the tilt limit " +
-                                              deg(s.max_tilt) +
+                                              detail::degrees(s.max_tilt) +
                                               " holds a thrust that passes the opening");
   }
   if (c.p.predicted_clearance < options.gap) {
     const bool short_binds = c.p.short_clearance <= c.p.long_clearance;
     throw InputError(
         short_binds ? "window.short_side" : "window.long_side",
-        "impassable: the vehicle's box (" + mm(2.0 * s.shape.box_half_extents.x()) + " x " +
-            mm(2.0 * s.shape.box_half_extents.y()) + " x " + mm(h) + ") keeps at best " +
-            mm(short_binds ? c.p.short_clearance : c.p.long_clearance) + " per side " +
-            (short_binds ? "across the short side " + mm(w.short_side)
-                         : "along the long side " + mm(w.long_side)) +
-            " (rolled " + deg(c.p.roll) + ", rolls up to a tilt of " + deg(s.max_tilt) +
-            " considered), less than the required gap " + mm(options.gap));
+        "impassable: the vehicle's box (" + detail::mm(2.0 * s.shape.box_half_extents.x()) + " x " +
+            detail::mm(2.0 * s.shape.box_half_extents.y()) + " x " + detail::mm(h) +
+            ") keeps at best " +
+            detail::mm(short_binds ? c.p.short_clearance : c.p.long_clearance) + " per side " +
+            (short_binds ? "across the short side " + detail::mm(w.short_side)
+                         : "along the long side " + detail::mm(w.long_side)) +
+            " (rolled " + detail::degrees(c.p.roll) + ", rolls up to a tilt of " +
+            detail::degrees(s.max_tilt) + " considered), less than the required gap " +
+            detail::mm(options.gap));
   }
 }
 
@@ -221,9 +212,9 @@ WindowFrame window_frame(const Window& window) {
   const Vector3d l = window.long_axis.normalized();
   const double cosine = l.dot(f.n);
   if (std::abs(cosine) > 1e-3) {
-    throw InputError("window.long_axis", "must be perpendicular to the normal (they are " +
-                                             deg(std::acos(std::clamp(cosine, -1.0, 1.0))) +
-                                             " apart)");
+    throw InputError("window.long_axis",
+                     "must be perpendicular to the normal (they are " +
+                         detail::degrees(std::acos(std::clamp(cosine, -1.0, 1.0))) + " apart)");
   }
   f.l = (l - cosine * f.n).normalized();
   f.s = f.n.cross(f.l);
@@ -231,8 +222,8 @@ WindowFrame window_frame(const Window& window) {
   require_positive(window.long_side, "window.long_side");
   if (window.long_side < window.short_side) {
     throw InputError("window.long_side", "must be at least the short side (" +
-                                             mm(window.long_side) + " < " + mm(window.short_side) +
-                                             ")");
+                                             detail::mm(window.long_side) + " < " +
+                                             detail::mm(window.short_side) + ")");
   }
   require_positive(window.thickness, "window.thickness", true);
   require_positive(window.frame_width, "window.frame_width");
@@ -267,9 +258,9 @@ WindowPassage design_window_passage(const Window& window, const model::Vehicle& 
   const Candidate c = best_roll(s, window, vehicle, speed);
   if (c.score() < options.gap) {
     throw InputError("window.speed",
-                     "at " + fmt("%.3g m/s", speed) + " the drift in the frame leaves " +
-                         mm(c.valid ? c.p.predicted_clearance : 0.0) + ", less than the gap " +
-                         mm(options.gap) + ": pass faster");
+                     "at " + detail::speed(speed) + " the drift in the frame leaves " +
+                         detail::mm(c.valid ? c.p.predicted_clearance : 0.0) +
+                         ", less than the gap " + detail::mm(options.gap) + ": pass faster");
   }
   const WindowFrame& f = s.frame;
   WindowPassage p = c.p;
@@ -284,7 +275,7 @@ WindowPassage design_window_passage(const Window& window, const model::Vehicle& 
   p.exit_time = time_to(depth, speed, a_n);
   if (!std::isfinite(p.entry_time) || !std::isfinite(p.exit_time)) {
     throw InputError("window.speed",
-                     fmt("%.3g m/s", speed) + " is too slow to cross a window this steep");
+                     detail::speed(speed) + " is too slow to cross a window this steep");
   }
   p.entry = p.position(p.entry_time);
   p.exit = p.position(p.exit_time);
@@ -327,10 +318,10 @@ std::vector<double> window_speeds(const Window& window, const model::Vehicle& ve
   for (const auto& r : rest) good.push_back(r.second);
   if (good.empty()) {
     throw InputError("window.long_side",
-                     "impassable: at every speed up to " + fmt("%.3g m/s", fastest) +
+                     "impassable: at every speed up to " + detail::speed(fastest) +
                          " the drift along the long side while the vehicle is in the frame "
                          "leaves less than the gap " +
-                         mm(options.gap));
+                         detail::mm(options.gap));
   }
   return good;
 }

@@ -68,6 +68,8 @@ struct PlanStatistics {
   int window_attempts = 0;  // passage speeds tried
   // Why each passage speed before the chosen one was rejected ("2 m/s: ...").
   std::vector<std::string> window_rejections;
+  // Wall clock (s): path (grid, search, shortening), corridors and minimum snap,
+  // feasibility checks, clearances, and the whole call.
   double seconds_path = 0.0, seconds_trajectory = 0.0, seconds_feasibility = 0.0,
          seconds_clearance = 0.0, seconds_total = 0.0;
 };
@@ -79,8 +81,9 @@ struct Plan {
   std::vector<double> waypoint_times;          // s, when each waypoint is reached
   double window_time = 0.0;                    // s, when the window's plane is crossed
   double clearance_required = 0.0;             // m, the centre's distance kept
-  ClearanceBound clearance;  // centre to the world's obstacles (window bars excluded), m
-  double radius = 0.0;       // the vehicle's planning sphere (m)
+  // Centre to the world's obstacles (window bars excluded), m; 1000 when there are none.
+  ClearanceBound clearance;
+  double radius = 0.0;  // the vehicle's planning sphere (m)
   std::optional<WindowPassage> window;
   ClearanceBound window_clearance;  // the box to the frame, whole flight (when a window)
   bool feasible = true;             // the feasibility report says so (or not checked)
