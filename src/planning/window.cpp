@@ -9,7 +9,7 @@
 #include <string>
 
 #include "flatflight/error.hpp"
-#include "flatflight/flatness/flatness_map.hpp"
+#include "flatflight/flatness/attitude.hpp"
 #include "text.hpp"
 
 namespace flatflight::planning {
@@ -95,12 +95,11 @@ Candidate evaluate(const Setup& s, const Window& w, const model::Vehicle& vehicl
   if (!(c.tau > 1e-6 * g) || !std::isfinite(c.tau)) return c;
   p.thrust = vehicle.mass() * c.tau;
   p.acceleration = c.tau * b3 - g * e3;
-  flatness::FlatOutput flat;
-  flat.acceleration = p.acceleration;
-  flat.yaw = s.yaw;
-  flatness::FlatState state;
-  if (flatness::flat_state(flat, vehicle, state) != flatness::Singularity::kNone) return c;
-  p.attitude = state.R_WB;
+  // The flatness construction of R_WB from the thrust vector a + g e3 and the yaw.
+  if (flatness::body_frame(p.acceleration + g * e3, flatness::Heading(s.yaw), p.attitude) !=
+      flatness::Singularity::kNone) {
+    return c;
+  }
   const OrientedBox box{Vector3d::Zero(), p.attitude, s.shape.box_half_extents};
   p.short_clearance = 0.5 * w.short_side - box.support_radius(f.s);
   p.long_clearance = 0.5 * w.long_side - box.support_radius(f.l);
