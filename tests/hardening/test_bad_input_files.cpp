@@ -1,4 +1,4 @@
-// The bad-input catalogue (issue 6, docs/errors.md), files and the planner: waypoint YAML
+// The bad-input catalogue (docs/errors.md), files and the planner: waypoint YAML
 // and CSV, trajectory JSON, Crazyflie CSV, sampled CSV, the minimum-derivative solver. Each
 // case checks the exact message a user sees: "FILE:LINE: FIELD: MESSAGE".
 #include <gtest/gtest.h>
@@ -15,6 +15,7 @@
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/io/trajectory_json.hpp"
 #include "flatflight/io/waypoints.hpp"
+#include "flatflight/planning/waypoint_problem.hpp"
 #include "flatflight/trajectory/min_derivative.hpp"
 
 namespace flatflight::hardening {
@@ -33,7 +34,7 @@ std::string crazyflie(const std::string& text) {
   return input_error([&] { io::parse_crazyflie_csv(text, "cf.csv"); });
 }
 std::string problem_error(const io::WaypointFile& f, int order) {
-  return input_error([&] { io::make_waypoint_problem(f, order); });
+  return input_error([&] { planning::make_waypoint_problem(f, order); });
 }
 
 const std::string kCrazyflieHeader =

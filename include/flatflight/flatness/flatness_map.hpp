@@ -1,9 +1,9 @@
 #pragma once
-// The 3D differential-flatness map of a quadrotor, both directions [MK11, Fae18, math.md].
+// The 3D differential-flatness map of a quadrotor, both directions [MK11, Fae18, docs/math.md].
 //
 // Forward: (r, v, a, j, s, psi, psi', psi'') -> R, omega, omega', u1, u1', u1'', u2, rotor
 // forces and speeds; with crackle and psi''' also omega'', u2', and the rates of the rotor
-// forces and speeds. R is the geometric controller's desired attitude (math.md):
+// forces and speeds. R is the geometric controller's desired attitude (docs/math.md):
 //   b3 = t/|t|, t = a + g e3;  c = [cos psi, sin psi, 0];  b2 = b3 x c / |b3 x c|;  b1 = b2 x b3.
 // Every derivative is exact (derivatives of the normalisations, no small-angle or
 // r ~ psi' (e3.b3) shortcut), so a finite-difference check holds to rounding.
@@ -18,7 +18,7 @@ namespace flatflight::flatness {
 struct FlatState {
   FlatOutput flat;                                  // the sample it came from
   Matrix3d R_WB = Matrix3d::Identity();             // body to world, columns b1 b2 b3
-  math::EulerZXY euler;                             // Z-X-Y angles of R_WB (math.md)
+  math::EulerZXY euler;                             // Z-X-Y angles of R_WB (docs/math.md)
   Vector4d quaternion_wxyz = Vector4d(1, 0, 0, 0);  // (w, x, y, z), w >= 0
   Vector3d omega_B = Vector3d::Zero();              // rad/s, body frame
   Vector3d omega_dot_B = Vector3d::Zero();          // rad/s^2
@@ -44,12 +44,11 @@ Singularity flat_state(const FlatOutput& flat, const model::Vehicle& vehicle, Fl
 FlatState flat_state(const FlatOutput& flat, const model::Vehicle& vehicle,
                      const SingularityTolerance& tolerance = {});
 
-// The lean forward map for hot loops (a controller's reference, a feasibility scan): what
-// a controller and the rotors need, without Euler angles, quaternion, third derivatives or
-// rotor speeds. Closed form in the body frame ([MK11] h vector, exact yaw rate):
-//   q = b1.j/|t|,  p = -b2.j/|t|,  r = (p b3.c + psi' b2.cp) / (b1.c)   (from d(b2.c)/dt = 0)
-// with cp = dc/dpsi, and omega' by differentiating the same three relations once more.
-// Agrees with flat_state to rounding (tested).
+// The lean forward map for hot loops (a feasibility scan, a reference at the control rate):
+// what a controller and the rotors need, without Euler angles, quaternion, third derivatives
+// or rotor speeds. R, omega and omega' come from attitude_from_flat (attitude.hpp), the one
+// closed-form derivation; u1 = m |t| and u2 = J omega' + omega x J omega. Agrees with
+// flat_state to rounding (tested).
 struct FlatInputs {
   Matrix3d R_WB = Matrix3d::Identity();
   Vector3d omega_B = Vector3d::Zero();

@@ -1,4 +1,4 @@
-// Issue 5(c): the fastest minimum-snap time allocation within a vehicle's limits, and the
+// The fastest minimum-snap time allocation within a vehicle's limits, and the
 // published Crazyswarm trajectory against the Crazyflie's limits.
 #include <gtest/gtest.h>
 
@@ -6,6 +6,7 @@
 
 #include "flatflight/flatness/feasibility.hpp"
 #include "flatflight/flatness/flatness_map.hpp"
+#include "flatflight/flatness/time_scaling.hpp"
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/model/presets.hpp"
 #include "flatflight/trajectory/time_allocation.hpp"
@@ -56,7 +57,7 @@ TEST(FastestAllocation, MinimumSnapThroughWaypointsWithinTheCrazyfliesLimits) {
 TEST(CrazyswarmTrajectory, CheckedAgainstTheCrazyfliePreset) {
   const model::Vehicle vehicle = model::preset("crazyflie");
   const trajectory::PiecewisePolynomial traj =
-      io::read_trajectory(std::string(FLATFLIGHT_SHARED_DATA_DIR) + "/crazyswarm-traj0.csv");
+      io::read_trajectory(std::string(FLATFLIGHT_TEST_DATA_DIR) + "/crazyswarm-traj0.csv");
   ASSERT_EQ(traj.piece_count(), 32);
   FeasibilityOptions options;
   options.stop_at_first = false;
