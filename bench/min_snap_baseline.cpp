@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "../src/trajectory/hermite_tables.hpp"
+#include "../src/trajectory/piecewise_polynomial_access.hpp"
 #include "flatflight/error.hpp"
 
 namespace flatflight::bench {
