@@ -109,7 +109,7 @@ double piece_cost(const PiecewisePolynomial& trajectory, int piece, int axis, in
 // Sum over pieces and axes.
 double trajectory_cost(const PiecewisePolynomial& trajectory, int order);
 
-// The reference problem of issue 5 (peers are measured on it): N pieces of 1 s; waypoints
+// The reference problem (other solvers are measured on it): N pieces of 1 s; waypoints
 // from std::mt19937 gen(42), for k = 0..N and x, y, z in that order,
 // coord = -10 + 20 * (gen() / 4294967296.0); rest to rest (minimum snap, k = 4).
 // J = 3.761692193543e+06 for N = 10 and 8.187026897750e+07 for N = 1000.
