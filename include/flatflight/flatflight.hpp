@@ -1,7 +1,7 @@
 #pragma once
 // The public API of flatflight in one include. The main job, plan -> check -> fly:
 //
-//   planning::plan_waypoints(io::WaypointFile)  or  planning::plan(MinimumDerivativeProblem)
+//   planning::plan_waypoints(io::WaypointFile)  or  planning::plan_minimum_derivative(MinimumDerivativeProblem)
 //     -> planning::PlannedTrajectory (a trajectory::PiecewisePolynomial and its cost)
 //   sim::fly(vehicle, trajectory, sim::FlightSettings)
 //     -> sim::FlightResult: flatness::FeasibilityReport, the simulation log, FlightMetrics

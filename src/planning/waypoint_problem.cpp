@@ -136,7 +136,7 @@ PlannedTrajectory plan_waypoints(const io::WaypointFile& file) {
   return plan_waypoints(file, file.order.value_or(kDefaultOrder));
 }
 
-PlannedTrajectory plan(const trajectory::MinimumDerivativeProblem& problem) {
+PlannedTrajectory plan_minimum_derivative(const trajectory::MinimumDerivativeProblem& problem) {
   trajectory::MinimumDerivativeSolution solution = trajectory::solve_minimum_derivative(problem);
   return {std::move(solution.trajectory), solution.cost, problem.order(), false};
 }

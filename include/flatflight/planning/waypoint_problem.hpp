@@ -43,6 +43,6 @@ PlannedTrajectory plan_waypoints(const io::WaypointFile& file, int order);
 PlannedTrajectory plan_waypoints(const io::WaypointFile& file);
 
 // A position-only problem (3 axes, yaw 0): the solver's trajectory and cost.
-PlannedTrajectory plan(const trajectory::MinimumDerivativeProblem& problem);
+PlannedTrajectory plan_minimum_derivative(const trajectory::MinimumDerivativeProblem& problem);
 
 }  // namespace flatflight::planning
