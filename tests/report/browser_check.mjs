@@ -7,7 +7,7 @@
 // and measures how long a page takes to be ready (navigation start to the page's own
 // "ready": summary, 3D view and first plot group drawn).
 //
-//   node browser_check.mjs --modules DIR [--limit-ms MS] [--shots DIR] NAME=REPORT.html ...
+//   node browser_check.mjs --modules DIR [--limit-ms MS [--tries N]] [--shots DIR] NAME=REPORT.html ...
 //
 // Exit 0: all passed; 1: a check failed; 77: Chromium or playwright-core is missing (ctest
 // SKIP_RETURN_CODE). Prints one line per check and "N passed, M failed" at the end.
@@ -25,6 +25,7 @@ const opt = (name, fallback) => {
 };
 const modules = opt('--modules', null);
 const limitMs = Number(opt('--limit-ms', '0'));
+const tries = Math.max(1, Number(opt('--tries', '2')));
 const shots = opt('--shots', null);
 const chromiumPath = process.env.FLATFLIGHT_CHROMIUM || '/usr/bin/chromium';
 if (!existsSync(chromiumPath)) {
@@ -45,7 +46,7 @@ const reports = args.map((a) => {
   return eq > 0 ? { name: a.slice(0, eq), file: resolve(a.slice(eq + 1)) } : { name: a, file: resolve(a) };
 });
 if (!reports.length) {
-  console.error('usage: node browser_check.mjs --modules DIR [--limit-ms MS] [--shots DIR] NAME=REPORT.html ...');
+  console.error('usage: node browser_check.mjs --modules DIR [--limit-ms MS [--tries N]] [--shots DIR] NAME=REPORT.html ...');
   process.exit(2);
 }
 if (shots) mkdirSync(shots, { recursive: true });
@@ -160,16 +161,22 @@ for (const report of reports) {
   await context.close();
 
   if (limitMs > 0) {
-    // Opening time: a fresh page in the running browser, twice; the faster one counts.
+    // Opening time: a fresh page in the running browser, `tries` times; the fastest counts.
     const times = [];
-    for (let i = 0; i < 2; i++) {
+    let parts = '';
+    for (let i = 0; i < tries; i++) {
       const o = await open(report);
       times.push(Math.round(o.state.timings.ready_ms));
+      const tm = o.state.timings;
+      if (Math.round(tm.ready_ms) <= Math.min(...times)) {
+        parts = ['parse_ms', 'summary_ms', 'plots_ms', 'scene_ms', 'main_ms'].map((k) => `${k.replace('_ms', '')} ${Math.round(tm[k])}`).join(', ');
+      }
       await o.context.close();
     }
     const best = Math.min(...times);
     check(best < limitMs, `${report.name}: opens in ${best} ms (navigation start to ready; tries ${times.join(', ')} ms; limit ${limitMs} ms)`);
     console.log(`REPORT_OPEN_MS ${report.name} ${best}`);
+    console.log(`REPORT_OPEN_PARTS ${report.name} ${parts} (ms since the script started)`);
   }
 }
 await browser.close();

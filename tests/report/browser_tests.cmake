@@ -15,5 +15,3 @@ foreach(case ${report_cases})
   set_tests_properties(report_browser_${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
     LABELS report)
 endforeach()
-# The opening time is measured alone, not beside other tests.
-set_tests_properties(report_browser_large PROPERTIES RUN_SERIAL ON)

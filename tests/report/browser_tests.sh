@@ -4,7 +4,8 @@
 #   browser_tests.sh CASE FLATFLIGHT NODE_MODULES SOURCE_DIR WORK_DIR
 # CASE: fly (each bundled waypoint scenario), plan, basin, run (a synthetic 4-vehicle run
 # with phases, contacts, obstacles, a window and criteria), large (a synthetic 10-minute,
-# 4-vehicle run at 100 Hz: opening time under 3 s). Exit 77 (skipped) without node or Chromium.
+# 4-vehicle run at 100 Hz: it opens and draws; its opening time is a benchmark, bench/run,
+# which sets FLATFLIGHT_REPORT_OPEN_LIMIT_MS). Exit 77 (skipped) without node or Chromium.
 set -euo pipefail
 case_name=$1 cli=$2 modules=$3 src=$4 work=$5/$1
 if ! command -v node >/dev/null; then
@@ -45,7 +46,7 @@ case "$case_name" in
     node "$src/tests/report/synthetic_run.mjs" "$work/run" --vehicles 4 --duration 600 --rate 100 >/dev/null
     "$cli" report "$work/run" >/dev/null
     ls -l "$work/run/report.html"
-    check --limit-ms "${FLATFLIGHT_REPORT_OPEN_LIMIT_MS:-3000}" "large=$work/run/report.html"
+    check --limit-ms "${FLATFLIGHT_REPORT_OPEN_LIMIT_MS:-0}" --tries "${FLATFLIGHT_REPORT_OPEN_TRIES:-2}" "large=$work/run/report.html"
     ;;
   *)
     echo "unknown case $case_name" >&2

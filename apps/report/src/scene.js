@@ -482,7 +482,11 @@ export class SceneView {
   resize() {
     if (!this.renderer) return;
     const w = this.view.clientWidth, h = this.view.clientHeight;
-    if (!w || !h) return;
+    // The observer's first call repeats the size already set: on a software rasteriser a
+    // frame is expensive (hundreds of ms for a long run), so draw only when it changed.
+    if (!w || !h || (w === this.width && h === this.height)) return;
+    this.width = w;
+    this.height = h;
     this.renderer.setSize(w, h, false);
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
