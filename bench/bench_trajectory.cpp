@@ -25,16 +25,26 @@ void set_per_piece(benchmark::State& state, double pieces) {
       pieces * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-void BM_MinSnapReference(benchmark::State& state) {
-  const int N = static_cast<int>(state.range(0));
-  const ft::MinimumDerivativeProblem problem = ft::reference_problem(N);
-  ft::solve_minimum_derivative(problem);  // warm-up: the solver's per-thread workspace
+// Solves the reference problem of N pieces with `solve` once per iteration, allocating the
+// result each time.
+template <class Solve>
+void time_reference_solves(benchmark::State& state, int N,
+                           const ft::MinimumDerivativeProblem& problem, Solve solve) {
   for (auto _ : state) {
-    ft::MinimumDerivativeSolution s = ft::solve_minimum_derivative(problem);
+    ft::MinimumDerivativeSolution s = solve(problem);
     benchmark::DoNotOptimize(s.cost);
     benchmark::DoNotOptimize(s.trajectory.coefficients().data());
   }
   set_per_piece(state, N);
+}
+
+void BM_MinSnapReference(benchmark::State& state) {
+  const int N = static_cast<int>(state.range(0));
+  const ft::MinimumDerivativeProblem problem = ft::reference_problem(N);
+  ft::solve_minimum_derivative(problem);  // warm-up: the solver's per-thread workspace
+  time_reference_solves(state, N, problem, [](const ft::MinimumDerivativeProblem& p) {
+    return ft::solve_minimum_derivative(p);
+  });
 }
 BENCHMARK(BM_MinSnapReference)
     ->RangeMultiplier(10)
@@ -51,12 +61,7 @@ void BM_MinSnapReferenceBaseline(benchmark::State& state) {
     state.SkipWithError("the baseline disagrees with the solver");
     return;
   }
-  for (auto _ : state) {
-    ft::MinimumDerivativeSolution s = flatflight::bench::solve_min_snap_baseline(problem);
-    benchmark::DoNotOptimize(s.cost);
-    benchmark::DoNotOptimize(s.trajectory.coefficients().data());
-  }
-  set_per_piece(state, N);
+  time_reference_solves(state, N, problem, flatflight::bench::solve_min_snap_baseline);
 }
 BENCHMARK(BM_MinSnapReferenceBaseline)
     ->RangeMultiplier(10)
