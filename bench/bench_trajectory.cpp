@@ -25,6 +25,11 @@ void set_per_piece(benchmark::State& state, double pieces) {
       pieces * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+// N = 10, 100, ..., 10^6, in microseconds.
+void sizes_10_to_1e6(benchmark::internal::Benchmark* b) {
+  b->RangeMultiplier(10)->Range(10, 1000000)->Unit(benchmark::kMicrosecond);
+}
+
 // Solves the reference problem of N pieces with `solve` once per iteration, allocating the
 // result each time.
 template <class Solve>
@@ -46,10 +51,7 @@ void BM_MinSnapReference(benchmark::State& state) {
     return ft::solve_minimum_derivative(p);
   });
 }
-BENCHMARK(BM_MinSnapReference)
-    ->RangeMultiplier(10)
-    ->Range(10, 1000000)
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MinSnapReference)->Apply(sizes_10_to_1e6);
 
 // The previous kernel (bench/min_snap_baseline.cpp: one elimination chain), same problems,
 // same allocation; it must give the same cost.
@@ -63,10 +65,7 @@ void BM_MinSnapReferenceBaseline(benchmark::State& state) {
   }
   time_reference_solves(state, N, problem, flatflight::bench::solve_min_snap_baseline);
 }
-BENCHMARK(BM_MinSnapReferenceBaseline)
-    ->RangeMultiplier(10)
-    ->Range(10, 1000000)
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MinSnapReferenceBaseline)->Apply(sizes_10_to_1e6);
 
 // Where the time goes: the fast path into reused storage (no allocation), stopped after the
 // elimination (stage 0), after the back substitution without output (1), or complete (2).
@@ -122,10 +121,7 @@ void BM_MinSnapNonUniform(benchmark::State& state) {
   }
   set_per_piece(state, N);
 }
-BENCHMARK(BM_MinSnapNonUniform)
-    ->RangeMultiplier(10)
-    ->Range(10, 1000000)
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_MinSnapNonUniform)->Apply(sizes_10_to_1e6);
 
 // Re-solving into the same solution object (no allocation at all: time allocation's loop).
 void BM_MinSnapReferenceReuse(benchmark::State& state) {
