@@ -4,8 +4,10 @@
 // what() reads "FILE:LINE: FIELD: MESSAGE", leaving out the parts that are unknown, so a
 // user sees which field of which file was wrong. Numerical failures that are not the
 // user's input (a singular flatness point, a diverging simulation) carry their own types.
+#include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace flatflight {
 
@@ -25,5 +27,15 @@ class InputError : public std::runtime_error {
 
 // Throws InputError(field, ...) unless value is finite.
 void require_finite(double value, const std::string& field);
+
+// The one rule for numbers in messages: printf's "%.{digits}g" (digits clamped to 1..17), so
+// a nonzero value never reads as 0 (1e-300 is "1e-300", never "0.000000"); non-finite values
+// read "nan", "inf", "-inf". Files use io::format_double (exact) instead.
+std::string format_number(double value, int digits = 6);
+
+// The one rule for echoing input in messages: the token in single quotes, cut to its first
+// max_bytes bytes (never inside a UTF-8 sequence) followed by "..." and its length when it is
+// longer, with control characters shown as '?': 'abc', 'aaaaaaaa...' (1000000 bytes).
+std::string quote_token(std::string_view token, std::size_t max_bytes = 40);
 
 }  // namespace flatflight
