@@ -3,9 +3,10 @@
 //
 // To kill it while it writes (not merely while it computes), the test watches the output
 // folder with inotify: once the CLI has created its temporary file beside the target
-// (io::write_file_atomically) and put data in it, the process is SIGKILLed. A run that
-// renames its file before the kill lands (possible on a fast disk) does not count and is
-// retried with a longer log.
+// (io::write_file_atomically: ".ff-<hash>-<random>.part") and put data in it, the process is
+// SIGKILLed. A run that renames its file before the kill lands (possible on a fast disk) does
+// not count and is retried with a longer log. The next run to the same target removes what
+// the killed one left.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <poll.h>
@@ -75,6 +76,11 @@ pid_t spawn(const std::vector<std::string>& argv) {
   return pid;
 }
 
+// The temporaries of io::write_file_atomically.
+bool is_temporary(const std::string& e) {
+  return e.rfind(".ff-", 0) == 0 && e.size() > 5 && e.compare(e.size() - 5, 5, ".part") == 0;
+}
+
 std::vector<std::string> entries(const fs::path& dir) {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
@@ -96,7 +102,6 @@ KillResult kill_while_writing(const fs::path& dir, const std::string& name, doub
   EXPECT_GE(fd, 0) << std::strerror(errno);
   ::inotify_add_watch(fd, dir.c_str(), IN_CREATE);
   const pid_t pid = spawn(long_sim(dir / name, seconds));
-  const std::string prefix = "." + name + ".tmp";
   fs::path tmp;
   bool exited = false, killed = false;
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(3);  // safety net
@@ -107,7 +112,7 @@ KillResult kill_while_writing(const fs::path& dir, const std::string& name, doub
       const ssize_t n = ::read(fd, buf, sizeof buf);
       for (ssize_t off = 0; off < n;) {
         const auto* ev = reinterpret_cast<const inotify_event*>(buf + off);
-        if (ev->len > 0 && std::string(ev->name).rfind(prefix, 0) == 0) tmp = dir / ev->name;
+        if (ev->len > 0 && is_temporary(ev->name)) tmp = dir / ev->name;
         off += static_cast<ssize_t>(sizeof(inotify_event) + ev->len);
       }
     }
@@ -140,9 +145,9 @@ KillResult kill_while_writing(const fs::path& dir, const std::string& name, doub
 }
 
 // Removes the temporaries a killed run leaves (they never carry the final name).
-void remove_temporaries(const fs::path& dir, const std::string& name) {
+void remove_temporaries(const fs::path& dir) {
   for (const auto& e : entries(dir)) {
-    if (e.rfind("." + name + ".tmp", 0) == 0) fs::remove(dir / e);
+    if (is_temporary(e)) fs::remove(dir / e);
   }
 }
 
@@ -153,7 +158,7 @@ TEST(NothingLost, SigkillWhileWritingKeepsTheEarlierFile) {
   double seconds = 0.0;
   for (int attempt = 0; attempt < 5 && !r.caught_writing; ++attempt) {
     io::write_file_atomically(dir / name, kEarlier);
-    remove_temporaries(dir, name);
+    remove_temporaries(dir);
     seconds = 30.0 * (attempt + 1);
     r = kill_while_writing(dir, name, seconds);
   }
@@ -162,13 +167,16 @@ TEST(NothingLost, SigkillWhileWritingKeepsTheEarlierFile) {
   EXPECT_GT(r.temporary_size, 0u);
   // The earlier file, unchanged.
   EXPECT_EQ(slurp(dir / name), kEarlier);
-  // Nothing else appeared under the final name; whatever is left is a dot-temporary.
+  // Nothing else appeared under the final name; what is left is the killed run's temporary.
+  int left = 0;
   for (const auto& e : entries(dir)) {
-    EXPECT_TRUE(e == name || e.rfind("." + name + ".tmp", 0) == 0) << e;
+    EXPECT_TRUE(e == name || is_temporary(e)) << e;
+    left += is_temporary(e);
   }
+  EXPECT_EQ(left, 1);
   // A run that is not killed replaces the file with a complete log, at least as large as
-  // the killed run's temporary: that one was cut off midway (or before its rename).
-  remove_temporaries(dir, name);
+  // the killed run's temporary (that one was cut off midway, or before its rename), and
+  // removes the temporary the killed run left.
   std::string cmd;
   for (const auto& a : long_sim(dir / name, seconds)) cmd += "'" + a + "' ";
   ASSERT_EQ(std::system((cmd + ">/dev/null 2>&1").c_str()), 0);
@@ -187,12 +195,12 @@ TEST(NothingLost, SigkillWithoutAnEarlierFileLeavesNoFile) {
   KillResult r;
   for (int attempt = 0; attempt < 5 && !r.caught_writing; ++attempt) {
     fs::remove(dir / name);
-    remove_temporaries(dir, name);
+    remove_temporaries(dir);
     r = kill_while_writing(dir, name, 30.0 * (attempt + 1));
   }
   ASSERT_TRUE(r.caught_writing);
   EXPECT_FALSE(fs::exists(dir / name));
-  for (const auto& e : entries(dir)) EXPECT_EQ(e.rfind("." + name + ".tmp", 0), 0u) << e;
+  for (const auto& e : entries(dir)) EXPECT_TRUE(is_temporary(e)) << e;
   fs::remove_all(dir);
 }
 
