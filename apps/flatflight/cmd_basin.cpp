@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
 #include "args.hpp"
@@ -11,7 +10,9 @@
 #include "flatflight/control/geometric.hpp"
 #include "flatflight/control/hover.hpp"
 #include "flatflight/error.hpp"
-#include "flatflight/io/atomic_file.hpp"
+#include "flatflight/io/csv_table.hpp"
+#include "flatflight/io/json_output.hpp"
+#include "flatflight/io/output_set.hpp"
 #include "flatflight/model/presets.hpp"
 #include "flatflight/sim/monte_carlo.hpp"
 
@@ -104,6 +105,8 @@ int cmd_basin(const Arguments& argv) {
     o.criterion.body_rate /= time;
   }
   sim::validate(o);
+  // Refuses an output folder that cannot be replaced as a whole before the trials run.
+  io::OutputSet outputs(out_dir, {"trials.csv", "summary.json"}, {.inputs = {}, .field = "--out"});
 
   // Froude scaling keeps the closed loop dynamically similar: rates x S^(-1/2).
   control::GeometricGains gains;
@@ -128,19 +131,20 @@ int cmd_basin(const Arguments& argv) {
   const auto outcomes = sim::run_trials(vehicle, law, initial, gains, o);
   const sim::BasinCounts n = sim::count(outcomes);
 
-  std::ostringstream csv;
-  csv << "angle,omega_norm,guaranteed,converged,attitude_guaranteed,energy_guaranteed,psi,"
-         "tracking_rate_margin,diverged,final_attitude_error,final_position_error\n";
-  for (const auto& t : outcomes) {
-    csv << io::format_double(t.angle) << ',' << io::format_double(t.omega_norm) << ','
-        << (t.margins.tracking_guaranteed ? 1 : 0) << ',' << (t.converged ? 1 : 0) << ','
-        << (t.margins.attitude_guaranteed ? 1 : 0) << ','
-        << (t.margins.tracking_energy_margin > 0.0 ? 1 : 0) << ','
-        << io::format_double(t.margins.psi) << ','
-        << io::format_double(t.margins.tracking_rate_margin) << ',' << (t.diverged ? 1 : 0) << ','
-        << io::format_double(t.final_attitude_error) << ','
-        << io::format_double(t.final_position_error) << '\n';
-  }
+  io::CsvTable trials({"angle", "omega_norm", "guaranteed", "converged", "attitude_guaranteed",
+                       "energy_guaranteed", "psi", "tracking_rate_margin", "diverged",
+                       "final_attitude_error", "final_position_error"});
+  const auto flag = [](bool b) { return b ? 1.0 : 0.0; };
+  outputs.add_formatted("trials.csv", [&] {
+    for (const auto& t : outcomes) {
+      trials.add_row({t.angle, t.omega_norm, flag(t.margins.tracking_guaranteed), flag(t.converged),
+                      flag(t.margins.attitude_guaranteed),
+                      flag(t.margins.tracking_energy_margin > 0.0), t.margins.psi,
+                      t.margins.tracking_rate_margin, flag(t.diverged), t.final_attitude_error,
+                      t.final_position_error});
+    }
+    return trials.text();
+  });
   const control::BasinMargins m0 =
       control::basin_margins(Eigen::Matrix3d::Identity(), Eigen::Matrix3d::Identity(),
                              Eigen::Vector3d::Zero(), vehicle.inertia(), gains);
@@ -189,12 +193,8 @@ int cmd_basin(const Arguments& argv) {
   j["fraction_by_angle"] = bins_json(sim::fraction_by_angle(outcomes, 18));
   j["fraction_by_omega"] = bins_json(sim::fraction_by_rate(outcomes, 10, o.max_body_rate));
 
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
-  if (ec)
-    throw InputError("out", "cannot create directory '" + out_dir.string() + "': " + ec.message());
-  io::write_file_atomically(out_dir / "trials.csv", csv.str());
-  io::write_file_atomically(out_dir / "summary.json", j.dump(2) + "\n");
+  outputs.add_formatted("summary.json", [&] { return io::json_text(j); });
+  outputs.commit();
   std::printf("%ld trials, %ld converged (%.1f%%), %ld guaranteed, %ld counter-examples\n",
               n.trials, n.converged,
               100.0 * static_cast<double>(n.converged) / static_cast<double>(n.trials),

@@ -11,9 +11,11 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "flatflight/flatness/feasibility.hpp"
-#include "flatflight/io/atomic_file.hpp"
+#include "flatflight/io/json_output.hpp"
 #include "flatflight/io/log_csv.hpp"
+#include "flatflight/io/output_set.hpp"
 #include "flatflight/io/trajectory_files.hpp"
+#include "flatflight/io/trajectory_json.hpp"
 #include "flatflight/model/presets.hpp"
 #include "flatflight/sim/tracking.hpp"
 #include "flatflight/trajectory/refit.hpp"
@@ -32,7 +34,7 @@ const std::vector<OptionSpec> kSpecs = {
     {"physics-dt", true, "--physics-dt S        physics step (default 5e-4)"},
     {"log-rate", true, "--log-rate HZ         log rate (default 100)"},
     {"settle", true, "--settle S            keep flying this long after the trajectory ends (default 1)"},
-    {"out", true, "--out DIR             output folder (created; files replaced atomically)"},
+    {"out", true, "--out DIR             output folder (created; replaced as one set)"},
 };
 
 std::string g(double v) {
@@ -75,14 +77,18 @@ int cmd_fly(const Arguments& argv) {
   if (!(log_rate >= 0.0)) throw UsageError("--log-rate: must not be negative");
   if (!(settle >= 0.0)) throw UsageError("--settle: must not be negative");
 
+  const std::string source = from_file ? args.string("trajectory") : args.positionals()[0];
+  // Refuses an output folder that cannot be replaced as a whole before any work.
+  io::OutputSet outputs(out_dir, {"trajectory.json", "log.csv", "summary.json"},
+                        {.inputs = {source}, .field = "--out"});
+
   // 1. The trajectory.
   trajectory::PiecewisePolynomial traj;
-  std::string source;
   if (from_file) {
-    source = args.string("trajectory");
-    traj = io::read_trajectory(source);
+    std::vector<std::string> warnings;
+    traj = io::read_trajectory(source, &warnings);
+    for (const auto& w : warnings) std::fprintf(stderr, "flatflight fly: warning: %s\n", w.c_str());
   } else {
-    source = args.positionals()[0];
     const io::WaypointFile file = io::read_waypoints(source);
     const PlannedTrajectory plan = plan_waypoints(file, file.order.value_or(4));
     traj = plan.trajectory;
@@ -116,9 +122,6 @@ int cmd_fly(const Arguments& argv) {
   const sim::Log& log = result.logs[0];
   const double T = traj.total_duration();
 
-  std::filesystem::create_directories(out_dir);
-  io::write_trajectory(out_dir / "trajectory.json", traj, io::TrajectoryFormat::json);
-  io::write_log_csv(out_dir / "log.csv", log);
   nlohmann::json summary = {
       {"source", source},
       {"vehicle", vehicle.name()},
@@ -139,7 +142,10 @@ int cmd_fly(const Arguments& argv) {
       {"diverged", result.diverged},
       {"message", result.message},
   };
-  io::write_file_atomically(out_dir / "summary.json", summary.dump(2) + "\n");
+  outputs.add_formatted("trajectory.json", [&] { return io::format_trajectory_json(traj); });
+  outputs.add_formatted("log.csv", [&] { return io::log_to_csv(log); });
+  outputs.add_formatted("summary.json", [&] { return io::json_text(summary); });
+  outputs.commit();
 
   std::printf("flight (%s controller%s, %g Hz control, %g s physics step): RMS position error "
               "%s m, max %s m at t = %s s, final %s m, max tilt %s deg\n",

@@ -2,12 +2,15 @@
 // file, written as a JSON trajectory, a Crazyflie CSV or samples.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "args.hpp"
 #include "commands.hpp"
 #include "flatflight/error.hpp"
+#include "flatflight/io/atomic_file.hpp"
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/io/waypoints.hpp"
 #include "flatflight/trajectory/refit.hpp"
@@ -76,7 +79,9 @@ int cmd_plan(const Arguments& argv) {
   const long max_pieces = args.integer_or("max-pieces", 0);
   if (args.has("max-pieces") && max_pieces < 1) throw UsageError("--max-pieces: must be >= 1");
 
-  const io::WaypointFile file = io::read_waypoints(args.positionals()[0]);
+  const std::filesystem::path input = args.positionals()[0];
+  io::refuse_output_over_inputs(out, std::span(&input, 1), "--out");
+  const io::WaypointFile file = io::read_waypoints(input);
   int order = file.order.value_or(4);
   if (args.has("order")) {
     try {

@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "flatflight/error.hpp"
+#include "flatflight/io/atomic_file.hpp"
 
 namespace flatflight::io::detail {
 
@@ -110,10 +111,23 @@ double parse_finite_or_throw(std::string_view field, const std::string& field_na
   double value = 0.0;
   if (!parse_finite(field, value)) {
     if (field.empty()) throw InputError(field_name, "missing value", source, line);
-    throw InputError(field_name, "expected a finite number, got '" + std::string(field) + "'",
-                     source, line);
+    throw InputError(field_name, "expected a finite number, got " + quote_token(field), source,
+                     line);
   }
   return value;
+}
+
+std::string non_finite_message(double value) {
+  return "is " + format_number(value) + ": no output holds nan, inf or null in place of a number";
+}
+
+void append_csv_number(std::string& out, double value, std::string_view column, int line,
+                       bool first) {
+  if (!std::isfinite(value)) {
+    throw InputError(std::string(column), non_finite_message(value), {}, line);
+  }
+  if (!first) out += ',';
+  out += format_double(value);
 }
 
 }  // namespace flatflight::io::detail
