@@ -15,7 +15,7 @@ foreach(module ${FLATFLIGHT_TEST_MODULES})
       target_compile_options(test_${module} PRIVATE ${FLATFLIGHT_WARNINGS})
       target_compile_definitions(test_${module} PRIVATE
         FLATFLIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-        FLATFLIGHT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+        FLATFLIGHT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
         FLATFLIGHT_CLI="$<$<TARGET_EXISTS:flatflight_cli>:$<TARGET_FILE:flatflight_cli>>")
       if(TARGET flatflight_cli)
         add_dependencies(test_${module} flatflight_cli)

@@ -1,5 +1,6 @@
 #include "flatflight/io/crazyflie_csv.hpp"
 
+#include "continuity.hpp"
 #include "csv_text.hpp"
 #include "flatflight/error.hpp"
 #include "flatflight/io/atomic_file.hpp"
@@ -43,12 +44,12 @@ std::string format_crazyflie_csv(const trajectory::PiecewisePolynomial& trajecto
   const int n = trajectory.piece_count();
   std::string out = crazyflie_csv_header() + "\n";
   for (int i = 0; i < n; ++i) {
-    out += format_double(trajectory.duration(i));
+    const int line = i + 2;  // after the header
+    detail::append_csv_number(out, trajectory.duration(i), column_name(0), line, true);
     for (int d = 0; d < 4; ++d) {
       for (int j = 0; j <= kCrazyflieDegree; ++j) {
         const double c = d < dim ? trajectory.coefficient(i, d, j) : 0.0;
-        out += ",";
-        out += format_double(c);
+        detail::append_csv_number(out, c, column_name(1 + 8 * d + j), line);
       }
     }
     out += "\n";
@@ -64,7 +65,8 @@ std::string format_crazyflie_csv(const trajectory::PiecewisePolynomial& trajecto
 }
 
 trajectory::PiecewisePolynomial parse_crazyflie_csv(std::string_view text,
-                                                    const std::string& source) {
+                                                    const std::string& source,
+                                                    std::vector<std::string>* warnings) {
   detail::require_utf8(text, source);
   // numpy's skiprows=1 drops the first physical line, whatever it holds.
   std::size_t first = text.find('\n');
@@ -74,6 +76,7 @@ trajectory::PiecewisePolynomial parse_crazyflie_csv(std::string_view text,
   if (rows.empty()) throw InputError("file", "holds a header but no pieces", source, 1);
   std::vector<double> durations;
   std::vector<double> coefficients;
+  std::vector<int> lines;
   durations.reserve(rows.size());
   coefficients.reserve(rows.size() * 32);
   for (auto& row : rows) {
@@ -91,23 +94,38 @@ trajectory::PiecewisePolynomial parse_crazyflie_csv(std::string_view text,
       if (c == 0) {
         if (!(v > 0.0)) throw InputError("Duration", "must be positive", source, row.line);
         durations.push_back(v);
+        lines.push_back(row.line);
       } else {
         coefficients.push_back(v);
       }
     }
   }
-  return trajectory::PiecewisePolynomial(4, kCrazyflieDegree, std::move(durations),
-                                         std::move(coefficients));
+  trajectory::PiecewisePolynomial traj(4, kCrazyflieDegree, std::move(durations),
+                                       std::move(coefficients));
+  static const std::vector<std::string> names = {"x", "y", "z", "yaw"};
+  const detail::ContinuityCheck check = detail::check_continuity(traj, names);
+  if (check.error) {
+    // Named by the later piece's row and the column its start value comes from ("x^1" for a
+    // velocity); an overflowing piece by its row.
+    const detail::Discontinuity& e = *check.error;
+    const std::string column = e.overflow ? "row" : column_name(1 + 8 * e.axis + e.derivative);
+    throw InputError(column, detail::describe(e, names, check.precision), source,
+                     lines[static_cast<std::size_t>(e.piece)]);
+  }
+  if (warnings) warnings->insert(warnings->end(), check.warnings.begin(), check.warnings.end());
+  return traj;
 }
 
-trajectory::PiecewisePolynomial read_crazyflie_csv(const std::filesystem::path& path) {
-  return parse_crazyflie_csv(read_file(path), path.string());
+trajectory::PiecewisePolynomial read_crazyflie_csv(const std::filesystem::path& path,
+                                                   std::vector<std::string>* warnings) {
+  return parse_crazyflie_csv(read_file(path), path.string(), warnings);
 }
 
 std::vector<std::string> write_crazyflie_csv(const std::filesystem::path& path,
                                              const trajectory::PiecewisePolynomial& trajectory) {
   std::vector<std::string> warnings;
-  write_file_atomically(path, format_crazyflie_csv(trajectory, &warnings));
+  write_file_atomically(
+      path, detail::naming_file(path, [&] { return format_crazyflie_csv(trajectory, &warnings); }));
   return warnings;
 }
 

@@ -39,19 +39,20 @@ std::string format_samples_csv(const trajectory::PiecewisePolynomial& trajectory
   for (std::size_t c = 0; c < cols.size(); ++c) out += (c ? "," : "") + cols[c];
   out += "\n";
   double derivs[5 * 4];
+  int line = 1;
   const auto row = [&](double t) {
+    ++line;
     trajectory.evaluate_derivatives(t, 4, derivs);
-    out += format_double(t);
+    detail::append_csv_number(out, t, cols[0], line, true);
+    std::size_t column = 1;
     for (int r = 0; r <= 4; ++r) {
       for (int d = 0; d < 3; ++d) {
-        out += ",";
-        out += format_double(derivs[r * dim + d]);
+        detail::append_csv_number(out, derivs[r * dim + d], cols[column++], line);
       }
     }
     if (dim == 4) {
       for (int r = 0; r <= 2; ++r) {
-        out += ",";
-        out += format_double(derivs[r * dim + 3]);
+        detail::append_csv_number(out, derivs[r * dim + 3], cols[column++], line);
       }
     }
     out += "\n";
@@ -68,7 +69,8 @@ std::string format_samples_csv(const trajectory::PiecewisePolynomial& trajectory
 
 void write_samples_csv(const std::filesystem::path& path,
                        const trajectory::PiecewisePolynomial& trajectory, double rate) {
-  write_file_atomically(path, format_samples_csv(trajectory, rate));
+  write_file_atomically(
+      path, detail::naming_file(path, [&] { return format_samples_csv(trajectory, rate); }));
 }
 
 SampledTrajectory parse_samples_csv(std::string_view text, const std::string& source) {

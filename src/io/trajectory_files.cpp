@@ -13,7 +13,7 @@ TrajectoryFormat parse_trajectory_format(const std::string& name) {
   if (name == "json") return TrajectoryFormat::json;
   if (name == "crazyflie") return TrajectoryFormat::crazyflie;
   if (name == "samples") return TrajectoryFormat::samples;
-  throw InputError("format", "expected json, crazyflie or samples, got '" + name + "'");
+  throw InputError("format", "expected json, crazyflie or samples, got " + quote_token(name));
 }
 
 std::string to_string(TrajectoryFormat format) {
@@ -28,12 +28,13 @@ std::string to_string(TrajectoryFormat format) {
   return "unknown";
 }
 
-trajectory::PiecewisePolynomial read_trajectory(const std::filesystem::path& path) {
+trajectory::PiecewisePolynomial read_trajectory(const std::filesystem::path& path,
+                                                std::vector<std::string>* warnings) {
   const std::string text = read_file(path);
   const std::string source = path.string();
   const std::string_view body = detail::trim(text);
   if (path.extension() == ".json" || (!body.empty() && body.front() == '{')) {
-    return parse_trajectory_json(text, source);
+    return parse_trajectory_json(text, source, warnings);
   }
   const std::string_view first_line = detail::trim(body.substr(0, body.find('\n')));
   if (first_line.substr(0, 2) == "t,") {
@@ -42,7 +43,21 @@ trajectory::PiecewisePolynomial read_trajectory(const std::filesystem::path& pat
                      "read back as a trajectory",
                      source, 1);
   }
-  return parse_crazyflie_csv(text, source);
+  return parse_crazyflie_csv(text, source, warnings);
+}
+
+std::string format_trajectory(const trajectory::PiecewisePolynomial& trajectory,
+                              TrajectoryFormat format, const TrajectoryWriteOptions& options,
+                              std::vector<std::string>* warnings) {
+  switch (format) {
+    case TrajectoryFormat::json:
+      return format_trajectory_json(trajectory);
+    case TrajectoryFormat::crazyflie:
+      return format_crazyflie_csv(trajectory, warnings);
+    case TrajectoryFormat::samples:
+      return format_samples_csv(trajectory, options.sample_rate);
+  }
+  throw InputError("format", "unknown trajectory format");
 }
 
 std::vector<std::string> write_trajectory(const std::filesystem::path& path,
@@ -50,17 +65,9 @@ std::vector<std::string> write_trajectory(const std::filesystem::path& path,
                                           TrajectoryFormat format,
                                           const TrajectoryWriteOptions& options) {
   std::vector<std::string> warnings;
-  switch (format) {
-    case TrajectoryFormat::json:
-      write_file_atomically(path, format_trajectory_json(trajectory));
-      break;
-    case TrajectoryFormat::crazyflie:
-      write_file_atomically(path, format_crazyflie_csv(trajectory, &warnings));
-      break;
-    case TrajectoryFormat::samples:
-      write_file_atomically(path, format_samples_csv(trajectory, options.sample_rate));
-      break;
-  }
+  write_file_atomically(path, detail::naming_file(path, [&] {
+                          return format_trajectory(trajectory, format, options, &warnings);
+                        }));
   return warnings;
 }
 

@@ -4,9 +4,11 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "continuity.hpp"
 #include "csv_text.hpp"
 #include "flatflight/error.hpp"
 #include "flatflight/io/atomic_file.hpp"
+#include "json_scan.hpp"
 
 namespace flatflight::io {
 namespace {
@@ -17,10 +19,30 @@ std::string quoted(const std::string& s) {
   return json(s).dump();
 }
 
-// "-0" would read back as the integer 0: keep the sign of a negative zero.
-std::string json_number(double v) {
+// "-0" would read back as the integer 0: keep the sign of a negative zero. A non-finite value
+// is refused naming its field (JSON has no text for it; nlohmann::json would write null).
+std::string json_number(double v, const std::string& field) {
+  if (!std::isfinite(v)) {
+    throw InputError(field, detail::non_finite_message(v));
+  }
   if (v == 0.0 && std::signbit(v)) return "-0.0";
   return format_double(v);
+}
+
+// nlohmann::json's messages echo what it read ("last read: '...'", "parsing '...'"), which can
+// be a whole file: cut each quoted echo as quote_token does.
+std::string cut_echoes(std::string what) {
+  for (const char* marker : {"last read: '", "parsing '"}) {
+    const std::size_t open = what.find(marker);
+    if (open == std::string::npos) continue;
+    const std::size_t from = open + std::string_view(marker).size() - 1;
+    const std::size_t close = what.rfind('\'');
+    if (close == std::string::npos || close <= from) continue;
+    what = what.substr(0, from) +
+           quote_token(std::string_view(what).substr(from + 1, close - from - 1)) +
+           what.substr(close + 1);
+  }
+  return what;
 }
 
 int line_of_byte(std::string_view text, std::size_t byte) {
@@ -76,7 +98,10 @@ std::string format_trajectory_json(const trajectory::PiecewisePolynomial& trajec
   const auto names = trajectory_axis_names(dim);
   for (int d = 0; d < dim; ++d) out += (d ? ", " : "") + quoted(names[d]);
   out += "],\n  \"durations\": [";
-  for (int i = 0; i < n; ++i) out += (i ? ", " : "") + format_double(trajectory.duration(i));
+  for (int i = 0; i < n; ++i) {
+    out += (i ? ", " : "") +
+           json_number(trajectory.duration(i), "durations[" + std::to_string(i) + "]");
+  }
   out += "],\n  \"coefficients\": [\n";
   const auto c = trajectory.coefficients();
   for (int d = 0; d < dim; ++d) {
@@ -84,7 +109,14 @@ std::string format_trajectory_json(const trajectory::PiecewisePolynomial& trajec
     for (int i = 0; i < n; ++i) {
       out += "      [";
       const std::size_t base = (static_cast<std::size_t>(i) * dim + d) * (degree + 1);
-      for (int j = 0; j <= degree; ++j) out += (j ? ", " : "") + json_number(c[base + j]);
+      for (int j = 0; j <= degree; ++j) {
+        const double v = c[base + j];
+        out += (j ? ", " : "") +
+               (std::isfinite(v)
+                    ? json_number(v, {})
+                    : json_number(v, "coefficients[" + std::to_string(d) + "][" +
+                                         std::to_string(i) + "][" + std::to_string(j) + "]"));
+      }
       out += i + 1 < n ? "],\n" : "]\n";
     }
     out += d + 1 < dim ? "    ],\n" : "    ]\n";
@@ -93,9 +125,9 @@ std::string format_trajectory_json(const trajectory::PiecewisePolynomial& trajec
   return out;
 }
 
-trajectory::PiecewisePolynomial parse_trajectory_json(std::string_view text,
-                                                      const std::string& source) {
-  detail::require_utf8(text, source);
+namespace {
+
+trajectory::PiecewisePolynomial parse_document(std::string_view text, const std::string& source) {
   json doc;
   try {
     doc = json::parse(text.begin(), text.end());
@@ -103,7 +135,8 @@ trajectory::PiecewisePolynomial parse_trajectory_json(std::string_view text,
     // nlohmann's message carries the byte offset; the user wants a line.
     std::string what = e.what();
     if (const auto p = what.find("syntax error"); p != std::string::npos) what = what.substr(p);
-    throw InputError("json", what, source, line_of_byte(text, e.byte > 0 ? e.byte - 1 : 0));
+    throw InputError("json", cut_echoes(what), source,
+                     line_of_byte(text, e.byte > 0 ? e.byte - 1 : 0));
   } catch (const json::exception& e) {
     // A number that overflows a double (out_of_range.406, "number overflow parsing '1e999'"):
     // no offset is given, so find the quoted literal in the text for the line.
@@ -116,9 +149,14 @@ trajectory::PiecewisePolynomial parse_trajectory_json(std::string_view text,
       if (at != std::string_view::npos) line = line_of_byte(text, at);
     }
     const auto p = what.find("] ");
-    throw InputError("json", p == std::string::npos ? what : what.substr(p + 2), source, line);
+    throw InputError("json", cut_echoes(p == std::string::npos ? what : what.substr(p + 2)), source,
+                     line);
   }
   if (!doc.is_object()) throw InputError("json", "expected an object at the top level", source);
+  // nlohmann::json keeps one of two equal keys without a word.
+  if (const auto dup = detail::find_duplicate_key(text)) {
+    throw InputError(dup->path, "given twice", source, dup->line);
+  }
 
   static const std::set<std::string> known = {"format", "version",   "dimension",    "degree",
                                               "axes",   "durations", "coefficients", "comment"};
@@ -202,13 +240,41 @@ trajectory::PiecewisePolynomial parse_trajectory_json(std::string_view text,
   return trajectory::PiecewisePolynomial(dim, degree, std::move(durations), std::move(flat));
 }
 
-trajectory::PiecewisePolynomial read_trajectory_json(const std::filesystem::path& path) {
-  return parse_trajectory_json(read_file(path), path.string());
+}  // namespace
+
+trajectory::PiecewisePolynomial parse_trajectory_json(std::string_view text,
+                                                      const std::string& source,
+                                                      std::vector<std::string>* warnings) {
+  detail::require_utf8(text, source);
+  trajectory::PiecewisePolynomial traj;
+  try {
+    traj = parse_document(text, source);
+  } catch (const InputError& e) {
+    // The DOM keeps no positions: find the field's line in the text.
+    if (e.line() > 0 || e.field().empty()) throw;
+    throw InputError(e.field(), e.message(), e.file(), detail::line_of_json_path(text, e.field()));
+  }
+  const auto names = trajectory_axis_names(traj.dimension());
+  const detail::ContinuityCheck check = detail::check_continuity(traj, names);
+  if (check.error) {
+    const std::string field = "coefficients[" + std::to_string(check.error->axis) + "][" +
+                              std::to_string(check.error->piece) + "]";
+    throw InputError(field, detail::describe(*check.error, names, check.precision), source,
+                     detail::line_of_json_path(text, field));
+  }
+  if (warnings) warnings->insert(warnings->end(), check.warnings.begin(), check.warnings.end());
+  return traj;
+}
+
+trajectory::PiecewisePolynomial read_trajectory_json(const std::filesystem::path& path,
+                                                     std::vector<std::string>* warnings) {
+  return parse_trajectory_json(read_file(path), path.string(), warnings);
 }
 
 void write_trajectory_json(const std::filesystem::path& path,
                            const trajectory::PiecewisePolynomial& trajectory) {
-  write_file_atomically(path, format_trajectory_json(trajectory));
+  write_file_atomically(
+      path, detail::naming_file(path, [&] { return format_trajectory_json(trajectory); }));
 }
 
 }  // namespace flatflight::io

@@ -94,7 +94,8 @@ TEST(BadCliFiles, HugeSampleCounts) {
   const std::string out = (dir() / "samples.csv").string();
   const auto r = run_cli("plan " + ok + " --out " + out + " --format samples --rate 1e9");
   EXPECT_EQ(r.exit_code, 1) << r.output;
-  EXPECT_NE(r.output.find("flatflight plan: error: rate: would give more than 10^8 samples\n"),
+  EXPECT_NE(r.output.find("flatflight plan: error: " + out +
+                          ": rate: would give more than 10^8 samples\n"),
             std::string::npos)
       << r.output;
   EXPECT_FALSE(fs::exists(out));

@@ -103,7 +103,7 @@ TEST(BadFiles, ZeroOrNegativeDurations) {
             "w.csv:3: waypoints[1]: repeats the previous waypoint: time allocation would give a "
             "zero duration (give times to hover there)");
   EXPECT_EQ(json(kJsonHead + R"( "durations": [1, 0], "coefficients": [[[0, 1], [1, 1]]]})"),
-            "t.json: durations[1]: must be positive");
+            "t.json:1: durations[1]: must be positive");
   EXPECT_EQ(crazyflie(kCrazyflieHeader + crazyflie_row(0, "0")),
             "cf.csv:2: Duration: must be positive");
   EXPECT_EQ(crazyflie(kCrazyflieHeader + crazyflie_row(0, "1") + crazyflie_row(0, "-0.5")),
@@ -175,7 +175,7 @@ TEST(BadFiles, UnknownKeys) {
   EXPECT_EQ(csv("x,y,z,vx\n0,0,0,0\n1,0,0,0\n"),
             "w.csv:1: header: unknown column 'vx' (expected t, x, y, z and optionally yaw)");
   EXPECT_EQ(json(kJsonHead + R"( "durations": [1], "coefficients": [[[0, 1]]], "units": "m"})"),
-            "t.json: units: unknown key");
+            "t.json:1: units: unknown key");
 }
 
 TEST(BadFiles, WrongTypes) {
@@ -190,15 +190,15 @@ TEST(BadFiles, WrongTypes) {
             "w.yaml:1: document: expected a mapping with a 'waypoints' list at the top level, "
             "got a list");
   EXPECT_EQ(json(kJsonHead + R"( "durations": ["1"], "coefficients": [[[0, 1]]]})"),
-            "t.json: durations[0]: expected a number");
+            "t.json:1: durations[0]: expected a number");
   EXPECT_EQ(json(R"({"format": "flatflight-trajectory", "version": 1, "degree": 1.5,)"
                  R"( "durations": [1], "coefficients": [[[0, 1]]]})"),
-            "t.json: degree: expected an integer");
+            "t.json:1: degree: expected an integer");
   EXPECT_EQ(json(kJsonHead + R"( "durations": [1], "coefficients": [[[0, 1, 2]]]})"),
-            "t.json: coefficients[0][0]: expected 2 coefficients (degree + 1)");
+            "t.json:1: coefficients[0][0]: expected 2 coefficients (degree + 1)");
   EXPECT_EQ(json(R"({"format": "flatflight-trajectory", "version": 1, "dimension": 2,)"
                  R"( "degree": 1, "durations": [1], "coefficients": [[[0, 1]]]})"),
-            "t.json: dimension: says 2 but \"coefficients\" has 1 axes");
+            "t.json:1: dimension: says 2 but \"coefficients\" has 1 axes");
   EXPECT_EQ(json("[1, 2]"), "t.json: json: expected an object at the top level");
   EXPECT_EQ(crazyflie(kCrazyflieHeader + crazyflie_row(5, "0x10")),
             "cf.csv:2: x^4: expected a finite number, got '0x10'");
@@ -247,7 +247,7 @@ TEST(BadFiles, NotUtf8) {
 TEST(BadFiles, HugeNumbersOfPieces) {
   EXPECT_EQ(json(R"({"format": "flatflight-trajectory", "version": 1, "degree": 1000001,)"
                  R"( "durations": [1], "coefficients": [[[0, 1]]]})"),
-            "t.json: degree: out of range");
+            "t.json:1: degree: out of range");
   // A sampled file of more than 10^8 rows is refused before anything is allocated.
   const trajectory::PiecewisePolynomial line(3, 1, {1e3}, {0.0, 1.0, 0.0, 0.0, 0.0, 0.0});
   EXPECT_EQ(input_error([&] { io::format_samples_csv(line, 1e6); }).rfind("rate: ", 0), 0u)

@@ -2,6 +2,7 @@
 // against an independent parse of the published Crazyswarm file, and refused when malformed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -27,6 +28,30 @@ namespace {
 
 const fs::path kTraj0 = fs::path(FLATFLIGHT_SHARED_DATA_DIR) / "crazyswarm-traj0.csv";
 
+// Each piece's coefficients of tau^0..tau^3 made the previous piece's end values, so the
+// pieces meet in value through jerk, as the readers require (docs/formats.md, "Continuity").
+void make_continuous(int dim, int degree, const std::vector<double>& durations,
+                     std::vector<double>& coeffs) {
+  const int n = degree + 1;
+  for (std::size_t i = 1; i < durations.size(); ++i) {
+    for (int d = 0; d < dim; ++d) {
+      const double* prev = &coeffs[((i - 1) * dim + d) * n];
+      double* cur = &coeffs[(i * dim + d) * n];
+      double factorial = 1.0;
+      for (int r = 0; r <= std::min(3, degree); ++r) {
+        if (r > 0) factorial *= r;
+        double v = 0.0;
+        for (int j = r; j <= degree; ++j) {
+          double f = 1.0;
+          for (int m = j - r + 1; m <= j; ++m) f *= m;
+          v += prev[j] * f * std::pow(durations[i - 1], j - r);
+        }
+        cur[r] = v / factorial;
+      }
+    }
+  }
+}
+
 PiecewisePolynomial random_trajectory(int dim, int degree, int pieces, unsigned seed) {
   std::mt19937 gen(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -37,6 +62,7 @@ PiecewisePolynomial random_trajectory(int dim, int degree, int pieces, unsigned 
     const double scale = std::pow(10.0, static_cast<int>(u(gen) * 8));
     coeffs.push_back(k % 17 == 5 ? -0.0 : u(gen) * scale / 3.0);
   }
+  make_continuous(dim, degree, durations, coeffs);
   return PiecewisePolynomial(dim, degree, durations, coeffs);
 }
 
@@ -52,6 +78,7 @@ PiecewisePolynomial tame_trajectory(int dim, int degree, int pieces, unsigned se
       for (int j = 0; j <= degree; ++j, f *= j) coeffs.push_back(u(gen) / f);
     }
   }
+  make_continuous(dim, degree, durations, coeffs);
   return PiecewisePolynomial(dim, degree, durations, coeffs);
 }
 

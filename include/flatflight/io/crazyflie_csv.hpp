@@ -27,8 +27,9 @@ inline constexpr int kCrazyflieMaxPieces = 31;  // floor(4096 / (33 * 4))
 
 std::string crazyflie_csv_header();
 
-// Throws InputError("degree") above degree 7 and InputError("dimension") unless the dimension
-// is 3 (x y z) or 4 (x y z yaw). Appends to *warnings (when given) if the trajectory has more
+// Throws InputError("degree") above degree 7, InputError("dimension") unless the dimension
+// is 3 (x y z) or 4 (x y z yaw), and InputError(column, ..., line) for a non-finite number
+// (the line it would have gone on). Appends to *warnings (when given) if the trajectory has more
 // pieces than a Crazyflie holds.
 std::string format_crazyflie_csv(const trajectory::PiecewisePolynomial& trajectory,
                                  std::vector<std::string>* warnings = nullptr);
@@ -37,11 +38,17 @@ std::string format_crazyflie_csv(const trajectory::PiecewisePolynomial& trajecto
 // comments are skipped, the first 33 comma-separated fields of each row are used (extra
 // columns ignored). Unlike numpy, a row with fewer than 33 fields, a field that is not a
 // finite number and a non-positive duration are errors naming the line and the column
-// ("x^3"). The result is 4-dimensional (x, y, z, yaw), degree 7.
+// ("x^3"). Pieces must meet as in the JSON reader (docs/formats.md, "Continuity between
+// pieces"; Crazyswarm's files, printed with 6 significant digits, meet to about 1e-5 of their
+// scale and are read without a word): a jump is an error naming the later piece's line and the
+// column of the derivative that jumps ("x^1" for a velocity), a jump in jerk a warning
+// appended to *warnings. The result is 4-dimensional (x, y, z, yaw), degree 7.
 trajectory::PiecewisePolynomial parse_crazyflie_csv(std::string_view text,
-                                                    const std::string& source = {});
+                                                    const std::string& source = {},
+                                                    std::vector<std::string>* warnings = nullptr);
 
-trajectory::PiecewisePolynomial read_crazyflie_csv(const std::filesystem::path& path);
+trajectory::PiecewisePolynomial read_crazyflie_csv(const std::filesystem::path& path,
+                                                   std::vector<std::string>* warnings = nullptr);
 // Returns the warnings of format_crazyflie_csv; the file is written either way (atomically).
 std::vector<std::string> write_crazyflie_csv(const std::filesystem::path& path,
                                              const trajectory::PiecewisePolynomial& trajectory);

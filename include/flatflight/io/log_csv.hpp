@@ -14,6 +14,8 @@
 namespace flatflight::io {
 
 std::string log_csv_header(const sim::Log& log);
+// A value that is not finite is refused: InputError(column, ..., line) naming the column and
+// the line it would have gone on (the simulator keeps a log only up to its last finite state).
 std::string log_to_csv(const sim::Log& log);
 // Atomic: the file appears complete or not at all.
 void write_log_csv(const std::filesystem::path& path, const sim::Log& log);

@@ -21,6 +21,8 @@ namespace flatflight::io {
 std::vector<std::string> samples_csv_columns(int dimension);
 
 // rate in Hz, positive and finite (InputError("rate")); at most 10^8 rows (InputError("rate")).
+// A sample that is not finite (coefficients whose derivatives overflow) is refused with
+// InputError(column, ..., line) naming the line it would have gone on.
 std::string format_samples_csv(const trajectory::PiecewisePolynomial& trajectory, double rate);
 void write_samples_csv(const std::filesystem::path& path,
                        const trajectory::PiecewisePolynomial& trajectory, double rate);

@@ -22,15 +22,23 @@ std::string to_string(TrajectoryFormat format);
 
 // Reads a JSON trajectory or a Crazyflie CSV: ".json", or contents starting with '{', is
 // JSON; ".csv" (or anything else) is the Crazyflie CSV, except that a sampled CSV (header
-// starting "t,") is refused with an InputError saying it holds samples, not pieces.
-trajectory::PiecewisePolynomial read_trajectory(const std::filesystem::path& path);
+// starting "t,") is refused with an InputError saying it holds samples, not pieces. Warnings
+// of the reader (a jump in jerk between pieces) are appended to *warnings when given.
+trajectory::PiecewisePolynomial read_trajectory(const std::filesystem::path& path,
+                                                std::vector<std::string>* warnings = nullptr);
 
 struct TrajectoryWriteOptions {
   double sample_rate = 100.0;  // Hz, for TrajectoryFormat::samples
 };
 
+// The file's text, as write_trajectory writes it (for io::OutputSet); warnings appended.
+std::string format_trajectory(const trajectory::PiecewisePolynomial& trajectory,
+                              TrajectoryFormat format, const TrajectoryWriteOptions& options = {},
+                              std::vector<std::string>* warnings = nullptr);
+
 // Writes atomically (nothing partial on any error) and returns the warnings (e.g. more pieces
-// than a Crazyflie holds) for the caller to show.
+// than a Crazyflie holds) for the caller to show. A non-finite number is refused naming the
+// file, field and line.
 std::vector<std::string> write_trajectory(const std::filesystem::path& path,
                                           const trajectory::PiecewisePolynomial& trajectory,
                                           TrajectoryFormat format,

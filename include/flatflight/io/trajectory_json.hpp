@@ -25,15 +25,23 @@ inline constexpr int kTrajectoryJsonVersion = 1;
 // q0 .. q{n-1} otherwise.
 std::vector<std::string> trajectory_axis_names(int dimension);
 
+// Throws InputError("durations[i]" / "coefficients[d][i][j]", ...) for a non-finite number
+// (JSON has no text for one).
 std::string format_trajectory_json(const trajectory::PiecewisePolynomial& trajectory);
 
-// Throws InputError naming the field (e.g. "coefficients[1][3]") and the source; syntax
-// errors also name the line. Unknown keys, a wrong format/version, a shape that disagrees with
-// "dimension"/"degree"/"durations", non-positive durations and non-numbers are errors.
+// Throws InputError naming the field (e.g. "coefficients[1][3]"), the source and the line.
+// Unknown keys, a key given twice, a wrong format/version, a shape that disagrees with
+// "dimension"/"degree"/"durations", non-positive durations, non-numbers, and pieces that do not
+// meet (position, velocity or acceleration jumping between pieces beyond what the file's
+// printed precision allows; docs/formats.md, "Continuity between pieces") are errors. A jump
+// in jerk, or a yaw that turns by whole turns between pieces, is read with a warning appended
+// to *warnings (when given).
 trajectory::PiecewisePolynomial parse_trajectory_json(std::string_view text,
-                                                      const std::string& source = {});
+                                                      const std::string& source = {},
+                                                      std::vector<std::string>* warnings = nullptr);
 
-trajectory::PiecewisePolynomial read_trajectory_json(const std::filesystem::path& path);
+trajectory::PiecewisePolynomial read_trajectory_json(const std::filesystem::path& path,
+                                                     std::vector<std::string>* warnings = nullptr);
 void write_trajectory_json(const std::filesystem::path& path,
                            const trajectory::PiecewisePolynomial& trajectory);
 
