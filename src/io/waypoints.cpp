@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -25,6 +26,38 @@ std::string node_text(const YAML::Node& node) {
   if (node.IsSequence()) return "a list";
   if (node.IsMap()) return "a mapping";
   return "nothing";
+}
+
+// The line where a second YAML document starts, 0 when there is none. A line that starts with
+// "---" or "..." followed by a space or its end is a document marker wherever it appears (YAML
+// 1.2, c-forbidden), so the text alone tells: a second "---" after the first document began,
+// or content after a "...".
+int second_document_line(std::string_view text) {
+  bool started = false;  // the first document has begun ("---" or content)
+  bool ended = false;    // ... and a "..." ended it
+  int line = 0;
+  for (std::size_t start = 0; start < text.size();) {
+    ++line;
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::string_view l = text.substr(start, end - start);
+    start = end + 1;
+    const bool marker = (l.substr(0, 3) == "---" || l.substr(0, 3) == "...") &&
+                        (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
+    if (marker && l[0] == '-') {
+      if (started) return line;
+      started = true;
+      continue;
+    }
+    if (marker) {
+      ended = started;
+      continue;
+    }
+    const std::string_view t = detail::trim(l);
+    if (t.empty() || t.front() == '#' || (t.front() == '%' && (!started || ended))) continue;
+    if (ended) return line;
+    started = true;
+  }
+  return 0;
 }
 
 struct YamlReader {
@@ -178,6 +211,14 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
     root = YAML::Load(std::string(text));
   } catch (const YAML::Exception& e) {
     throw InputError("yaml", e.msg, source, e.mark.line >= 0 ? e.mark.line + 1 : 0);
+  }
+  // YAML::Load reads the first document and drops the rest without a word (and
+  // YAML::LoadAll loops forever on some malformed input, e.g. ",a: 1").
+  if (const int second = second_document_line(text)) {
+    throw InputError("document",
+                     "a second YAML document: a waypoint file holds one (remove the '---' "
+                     "that starts it, or split the file)",
+                     source, second);
   }
   const YamlReader r{source};
   WaypointFile f;
