@@ -1,5 +1,3 @@
-#include "flatflight/io/log_csv.hpp"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -7,6 +5,7 @@
 #include <sstream>
 
 #include "flatflight/io/atomic_file.hpp"
+#include "flatflight/io/log_csv.hpp"
 #include "flatflight/model/presets.hpp"
 
 using namespace flatflight;
@@ -17,11 +16,14 @@ sim::Log tumbling_log() {
   const model::Vehicle v = model::preset("crazyflie");
   model::State s = model::hover_state(v);
   s.omega_B = Eigen::Vector3d(20.0, -5.0, 3.0);
-  std::vector<sim::Agent> agents{
-      sim::Agent{v, s, sim::hold_rotor_speeds(s.rotor_speeds), 100.0, {}, {"margin"},
-                 [](double t, const model::State&, const model::Command&, double* out) {
-                   out[0] = 2.0 * t;
-                 }}};
+  std::vector<sim::Agent> agents{sim::Agent{
+      v,
+      s,
+      sim::hold_rotor_speeds(s.rotor_speeds),
+      100.0,
+      {},
+      {"margin"},
+      [](double t, const model::State&, const model::Command&, double* out) { out[0] = 2.0 * t; }}};
   sim::Options o;
   o.duration = 1.0;
   o.physics_dt = 1e-3;
