@@ -4,7 +4,7 @@
 // The file is written to a temporary beside its target, fsync'ed, renamed over the target and
 // the folder fsync'ed: a run that fails or is killed at any point leaves the earlier file whole
 // and never a partial file under the final name. The temporary's name is short and bounded
-// (".ff-<12 hex>-<8 hex>.part", 27 bytes, from a hash of the target's name), so a target name
+// (".ff-<12 hex>-<8 hex>.part", 30 bytes, from a hash of the target's name), so a target name
 // of up to 255 bytes can be written; a write removes what killed writes to the same target
 // left behind (a temporary is locked while it is written, so a live writer's is never taken).
 //

@@ -8,7 +8,7 @@
 //   out.commit();                                      // one atomic step; without it, nothing
 //
 // How: the files are written into a staging folder beside the target (".ff-<hash>-<rand>.tmp",
-// 31 bytes whatever the target's name), with a manifest (.flatflight-set.json, listing them);
+// 29 bytes whatever the target's name), with a manifest (.flatflight-set.json, listing them);
 // commit fsyncs it, renames it to ".new" (complete), swaps it with the target in one
 // renameat2(RENAME_EXCHANGE) (a plain rename when there is no target yet), renames the old set
 // to ".old" and removes it. A kill at any point leaves the target holding the old set whole or
