@@ -1,4 +1,5 @@
-// Crazyflie CSV: parse; what parses must write back and re-read bit-identically.
+// Crazyflie CSV: parse; what parses must be a trajectory a flight can use
+// (trajectory_checks.hpp) and write back and re-read bit-identically with the same warnings.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -6,20 +7,23 @@
 
 #include "flatflight/io/crazyflie_csv.hpp"
 #include "fuzz_support.hpp"
+#include "trajectory_checks.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace flatflight;
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   fuzz::expect_input_error_only([&] {
-    const auto traj = io::parse_crazyflie_csv(text, "fuzz.csv");
+    std::vector<std::string> warnings, again_warnings;
+    const auto traj = io::parse_crazyflie_csv(text, "fuzz.csv", &warnings);
     fuzz::require(traj.dimension() == 4 && traj.degree() == 7, "unexpected shape");
-    for (double c : traj.coefficients()) fuzz::require(std::isfinite(c), "non-finite coefficient");
-    for (double d : traj.durations()) fuzz::require(d > 0.0 && std::isfinite(d), "bad duration");
-    const auto again = io::parse_crazyflie_csv(io::format_crazyflie_csv(traj), "again");
+    fuzz::check_trajectory(traj);
+    const auto again =
+        io::parse_crazyflie_csv(io::format_crazyflie_csv(traj), "again", &again_warnings);
     fuzz::require(again.durations() == traj.durations(), "durations do not round-trip");
     fuzz::require(std::equal(again.coefficients().begin(), again.coefficients().end(),
                              traj.coefficients().begin(), traj.coefficients().end()),
                   "coefficients do not round-trip");
+    fuzz::require(again_warnings == warnings, "warnings change in the round trip");
   });
   return 0;
 }

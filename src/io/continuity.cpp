@@ -83,7 +83,9 @@ double PrintedPrecision::relative() const {
 }
 
 double PrintedPrecision::absolute() const {
-  return 0.5 * std::pow(10.0, -decimals);
+  // Integers and numbers of 1..3 decimals are taken as printed to 4 decimals, as digits are
+  // taken as at least 4: a hand-written "50" is exact, not a rounded 50.4.
+  return 0.5 * std::pow(10.0, -std::max(decimals, 4));
 }
 
 PrintedPrecision estimate_precision(std::span<const double> durations,

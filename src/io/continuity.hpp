@@ -30,12 +30,12 @@ inline constexpr double kComputedRelativePrecision = 1e-7;
 // a round trip): `digits` significant digits, the 90th percentile over the nonzero numbers
 // (at most 4096 sampled), clamped to 4..17; and `decimals`, the most digits after the decimal
 // point (a file printed with a fixed number of decimals is precise to 0.5 10^-decimals
-// absolute).
+// absolute; fewer than 4 count as 4).
 struct PrintedPrecision {
   int digits = 17;
   int decimals = 340;
   double relative() const;  // 0.5 10^(1 - digits)
-  double absolute() const;  // 0.5 10^-decimals
+  double absolute() const;  // 0.5 10^-max(decimals, 4)
 };
 PrintedPrecision estimate_precision(std::span<const double> durations,
                                     std::span<const double> coefficients);

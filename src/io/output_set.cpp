@@ -12,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 #include <system_error>
+#include <utility>
 
 #include "file_commit.hpp"
 #include "flatflight/error.hpp"
@@ -188,6 +189,22 @@ OutputSet::OutputSet(fs::path folder, std::vector<std::string> files,
     throw;
   }
   run_commit_hook(CommitStage::kStagingCreated);
+}
+
+OutputSet::OutputSet(OutputSet&& o) noexcept
+    : given_(std::move(o.given_)),
+      parent_(std::move(o.parent_)),
+      name_(std::move(o.name_)),
+      files_(std::move(o.files_)),
+      added_(std::move(o.added_)),
+      options_(std::move(o.options_)),
+      created_parents_(std::move(o.created_parents_)),
+      parent_fd_(std::exchange(o.parent_fd_, -1)),
+      staging_fd_(std::exchange(o.staging_fd_, -1)),
+      staging_(std::move(o.staging_)),
+      committed_(o.committed_) {
+  o.staging_.clear();
+  o.created_parents_.clear();
 }
 
 OutputSet::~OutputSet() {

@@ -217,7 +217,7 @@ TEST(Continuity, PositionJumpingFromOneToFiftyMetresIsAnError) {
 
 // The published Crazyswarm file (6 significant digits; its pieces meet to about 2e-4 m and
 // 3e-3 m/s^3) loads without an error or a warning; the same file with one position moved by
-// 1 cm (20 times what 6 digits allow there) is an error naming that row and column, and moved
+// 1 cm (beyond what 6 digits allow there) is an error naming that row and column, and moved
 // by 1e-6 m it still loads.
 TEST(Continuity, CrazyswarmFileLoadsAndAMovedPositionIsFound) {
   std::vector<std::string> warnings;

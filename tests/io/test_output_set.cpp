@@ -263,6 +263,20 @@ TEST(OutputSet, LongNamesFit) {
   fs::remove_all(dir);
 }
 
+// An output set can be handed over (returned from a function that checks the folder early).
+TEST(OutputSet, MovesHandOverTheStaging) {
+  const fs::path dir = fresh("move");
+  const auto open = [&] { return io::OutputSet(dir / "run", {"a"}); };
+  io::OutputSet moved = open();
+  io::OutputSet again(std::move(moved));
+  EXPECT_EQ(leftovers(dir).size(), 1u);
+  again.add("a", "x");
+  again.commit();
+  EXPECT_EQ(slurp(dir / "run" / "a"), "x");
+  EXPECT_TRUE(leftovers(dir).empty());
+  fs::remove_all(dir);
+}
+
 TEST(OutputSet, MisuseIsAProgrammingError) {
   const fs::path dir = fresh("misuse");
   EXPECT_THROW(io::OutputSet(dir / "r", {"a/b"}), std::invalid_argument);

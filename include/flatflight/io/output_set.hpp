@@ -53,6 +53,9 @@ class OutputSet {
             const OutputSetOptions& options = {});
   OutputSet(const OutputSet&) = delete;
   OutputSet& operator=(const OutputSet&) = delete;
+  // Moving hands over the staging folder and its lock; the moved-from set is inert.
+  OutputSet(OutputSet&& other) noexcept;
+  OutputSet& operator=(OutputSet&&) = delete;
   // Not committed: the staging folder (and any parent folder this set created) is removed;
   // the target is untouched.
   ~OutputSet();
