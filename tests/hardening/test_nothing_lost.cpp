@@ -1,4 +1,4 @@
-// Nothing lost (issue 6.5): a CLI run SIGKILLed midway leaves no partial file under the
+// Nothing lost: a CLI run SIGKILLed midway leaves no partial file under the
 // final name, and the file an earlier run wrote there intact.
 //
 // To kill it while it writes (not merely while it computes), the test watches the output
