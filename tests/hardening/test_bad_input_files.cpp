@@ -8,7 +8,7 @@
 #include <limits>
 #include <string>
 
-#include "expect_error.hpp"
+#include "../support/expect_error.hpp"
 #include "flatflight/io/atomic_file.hpp"
 #include "flatflight/io/crazyflie_csv.hpp"
 #include "flatflight/io/samples_csv.hpp"
@@ -19,6 +19,10 @@
 
 namespace flatflight::hardening {
 namespace {
+
+using flatflight::testing::input_error;
+using flatflight::testing::Thrown;
+using flatflight::testing::thrown_by;
 
 std::string yaml(const std::string& text) {
   return input_error([&] { io::parse_waypoints_yaml(text, "w.yaml"); });

@@ -5,13 +5,17 @@
 #include <cmath>
 #include <limits>
 
-#include "expect_error.hpp"
+#include "../support/expect_error.hpp"
 #include "flatflight/model/presets.hpp"
 #include "flatflight/model/vehicle.hpp"
 #include "flatflight/sim/simulator.hpp"
 
 namespace flatflight::hardening {
 namespace {
+
+using flatflight::testing::input_error;
+using flatflight::testing::Thrown;
+using flatflight::testing::thrown_by;
 
 using model::Vehicle;
 using model::VehicleParams;

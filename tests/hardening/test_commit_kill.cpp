@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "../../src/io/file_commit.hpp"
+#include "../support/files.hpp"
+#include "../support/run_cli.hpp"
 #include "flatflight/io/atomic_file.hpp"
 #include "flatflight/io/output_set.hpp"
 
@@ -35,19 +37,10 @@ void kill_hook(CommitStage stage) {
 }
 
 fs::path fresh(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("flatflight_kill_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return testing::fresh_folder("kill_" + name);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using testing::slurp;
 
 Files set_files(const fs::path& dir) {
   Files out;
@@ -59,12 +52,7 @@ Files set_files(const fs::path& dir) {
 }
 
 std::vector<std::string> leftovers(const fs::path& parent) {
-  std::vector<std::string> out;
-  for (const auto& e : fs::directory_iterator(parent)) {
-    const std::string n = e.path().filename().string();
-    if (n.rfind(".ff-", 0) == 0) out.push_back(n);
-  }
-  return out;
+  return testing::temporaries(parent);
 }
 
 void commit_set(const fs::path& dir, const Files& files) {
@@ -98,31 +86,6 @@ bool killed_at(CommitStage stage, int nth, bool no_exchange, F&& f) {
   return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
 }
 
-const char* name(CommitStage s) {
-  switch (s) {
-    case CommitStage::kStagingCreated:
-      return "staging created";
-    case CommitStage::kFileAdded:
-      return "file added";
-    case CommitStage::kManifestWritten:
-      return "manifest written";
-    case CommitStage::kMarkedComplete:
-      return "marked complete";
-    case CommitStage::kOldMovedAside:
-      return "old moved aside";
-    case CommitStage::kSwapped:
-      return "swapped";
-    case CommitStage::kOldRenamed:
-      return "old renamed";
-    case CommitStage::kOldPartlyRemoved:
-      return "old partly removed";
-    case CommitStage::kDone:
-      return "done";
-    default:
-      return "file stage";
-  }
-}
-
 struct Kill {
   CommitStage stage;
   int nth;
@@ -154,7 +117,8 @@ TEST(CommitKill, OutputSetKilledAtEveryStageLeavesOneWholeSet) {
       for (const Kill& k : kSetKills) {
         const std::string what = std::string(no_exchange ? "fallback" : "exchange") +
                                  (earlier ? ", over a set" : ", new folder") + ", killed at " +
-                                 name(k.stage) + " #" + std::to_string(k.nth);
+                                 "stage " + std::to_string(static_cast<int>(k.stage)) + " #" +
+                                 std::to_string(k.nth);
         const fs::path dir = fresh("set");
         const fs::path run = dir / "run";
         if (earlier) commit_set(run, old_set);

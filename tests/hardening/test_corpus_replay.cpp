@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "../support/expect_error.hpp"
 #include "../support/run_cli.hpp"
-#include "expect_error.hpp"
 #include "flatflight/io/crazyflie_csv.hpp"
 #include "flatflight/io/samples_csv.hpp"
 #include "flatflight/io/trajectory_json.hpp"
@@ -19,6 +19,10 @@
 
 namespace flatflight::hardening {
 namespace {
+
+using flatflight::testing::input_error;
+using flatflight::testing::Thrown;
+using flatflight::testing::thrown_by;
 
 namespace fs = std::filesystem;
 

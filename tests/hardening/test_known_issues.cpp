@@ -6,7 +6,7 @@
 #include <cmath>
 #include <string>
 
-#include "expect_error.hpp"
+#include "../support/expect_error.hpp"
 #include "flatflight/io/trajectory_json.hpp"
 #include "flatflight/io/waypoints.hpp"
 #include "flatflight/model/dynamics.hpp"
@@ -15,6 +15,10 @@
 
 namespace flatflight::hardening {
 namespace {
+
+using flatflight::testing::input_error;
+using flatflight::testing::Thrown;
+using flatflight::testing::thrown_by;
 
 // src/io/trajectory_json.cpp: nlohmann::json throws out_of_range.406 (not parse_error) for a
 // number that overflows a double; it escapes as a std::exception without field or line.

@@ -25,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "../support/files.hpp"
 #include "../support/run_cli.hpp"
 #include "flatflight/io/atomic_file.hpp"
 #include "flatflight/model/presets.hpp"
@@ -61,21 +62,6 @@ std::vector<std::string> long_sim(const fs::path& out, double seconds, double ra
           "--out",          out.string()};
 }
 
-pid_t spawn(const std::vector<std::string>& argv) {
-  std::vector<char*> cargv;
-  for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
-  cargv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int null = ::open("/dev/null", O_WRONLY);
-    ::dup2(null, 1);
-    ::dup2(null, 2);
-    ::execv(cargv[0], cargv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
 // The temporaries of io::write_file_atomically.
 bool is_temporary(const std::string& e) {
   return e.rfind(".ff-", 0) == 0 && e.size() > 5 && e.compare(e.size() - 5, 5, ".part") == 0;
@@ -101,7 +87,7 @@ KillResult kill_while_writing(const fs::path& dir, const std::string& name, doub
   const int fd = ::inotify_init1(IN_CLOEXEC | IN_NONBLOCK);
   EXPECT_GE(fd, 0) << std::strerror(errno);
   ::inotify_add_watch(fd, dir.c_str(), IN_CREATE);
-  const pid_t pid = spawn(long_sim(dir / name, seconds));
+  const pid_t pid = testing::spawn_quietly(long_sim(dir / name, seconds));
   fs::path tmp;
   bool exited = false, killed = false;
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(3);  // safety net
@@ -208,8 +194,8 @@ TEST(NothingLost, SigkillWhileComputingKeepsTheEarlierFile) {
   const fs::path dir = fresh_dir("kill_computing");
   const std::string name = "log.csv";
   io::write_file_atomically(dir / name, kEarlier);
-  const pid_t pid =
-      spawn(long_sim(dir / name, 2000.0, 10.0));  // minutes of work: killed long before
+  const pid_t pid = testing::spawn_quietly(
+      long_sim(dir / name, 2000.0, 10.0));  // minutes of work: killed long before
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   ::kill(pid, SIGKILL);
   int status = 0;

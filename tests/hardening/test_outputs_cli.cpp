@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "../support/files.hpp"
 #include "../support/run_cli.hpp"
 #include "flatflight/io/atomic_file.hpp"
 #include "flatflight/io/output_set.hpp"
@@ -29,11 +30,7 @@ using flatflight::testing::slurp;
 using Files = std::map<std::string, std::string>;
 
 fs::path fresh(const std::string& name) {
-  const fs::path d = fs::path(::testing::TempDir()) /
-                     ("flatflight_outputs_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
+  return testing::fresh_folder("outputs_" + name);
 }
 
 const char* const kWaypoints =
@@ -48,26 +45,7 @@ Files folder(const fs::path& dir) {
 }
 
 std::vector<std::string> leftovers(const fs::path& parent) {
-  std::vector<std::string> out;
-  for (const auto& e : fs::directory_iterator(parent)) {
-    if (e.path().filename().string().rfind(".ff-", 0) == 0) out.push_back(e.path().filename());
-  }
-  return out;
-}
-
-pid_t spawn(const std::vector<std::string>& argv) {
-  std::vector<char*> cargv;
-  for (const auto& a : argv) cargv.push_back(const_cast<char*>(a.c_str()));
-  cargv.push_back(nullptr);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int null = ::open("/dev/null", O_WRONLY);
-    ::dup2(null, 1);
-    ::dup2(null, 2);
-    ::execv(cargv[0], cargv.data());
-    ::_exit(127);
-  }
-  return pid;
+  return testing::temporaries(parent);
 }
 
 }  // namespace
@@ -188,7 +166,7 @@ TEST(OutputsCli, FlyKilledAtAnyMomentLeavesOneWholeSet) {
   int killed = 0, mixed = 0;
   bool finished = false;
   for (int delay_ms = 0; delay_ms < 3000 && !finished; delay_ms += 5) {
-    const pid_t pid = spawn(fly("3"));
+    const pid_t pid = testing::spawn_quietly(fly("3"));
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     ::kill(pid, SIGKILL);
     int status = 0;

@@ -13,6 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "../support/expect_error.hpp"
+#include "../support/files.hpp"
+#include "../support/run_cli.hpp"
 #include "flatflight/error.hpp"
 #include "flatflight/io/atomic_file.hpp"
 
@@ -20,21 +23,11 @@ namespace {
 
 namespace fs = std::filesystem;
 namespace io = flatflight::io;
-using flatflight::InputError;
+using flatflight::testing::slurp;
+const auto refusal = [](auto&& f) { return flatflight::testing::input_error(f); };
 
 fs::path fresh(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("flatflight_atomic_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return flatflight::testing::fresh_folder("atomic_" + name);
 }
 
 std::vector<std::string> names(const fs::path& dir) {
@@ -42,16 +35,6 @@ std::vector<std::string> names(const fs::path& dir) {
   for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
   std::sort(out.begin(), out.end());
   return out;
-}
-
-template <class F>
-std::string refusal(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<no InputError>";
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/expect_error.hpp"
 #include "flatflight/error.hpp"
 #include "flatflight/io/crazyflie_csv.hpp"
 #include "flatflight/io/trajectory_files.hpp"
@@ -46,12 +47,7 @@ bool valid_utf8(const std::string& s) {
 
 template <class F>
 std::string message_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<no InputError>";
+  return flatflight::testing::input_error(f);
 }
 
 }  // namespace

@@ -18,6 +18,9 @@
 #include <string>
 #include <vector>
 
+#include "../support/expect_error.hpp"
+#include "../support/files.hpp"
+#include "../support/run_cli.hpp"
 #include "flatflight/error.hpp"
 #include "flatflight/io/output_set.hpp"
 
@@ -26,21 +29,11 @@ namespace {
 namespace fs = std::filesystem;
 namespace io = flatflight::io;
 using flatflight::InputError;
+using flatflight::testing::slurp;
 using Files = std::map<std::string, std::string>;
 
 fs::path fresh(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("flatflight_set_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return flatflight::testing::fresh_folder("set_" + name);
 }
 
 void put(const fs::path& p, const std::string& text) {
@@ -64,12 +57,7 @@ Files set_files(const fs::path& dir) {
 }
 
 std::vector<std::string> leftovers(const fs::path& parent) {
-  std::vector<std::string> out;
-  for (const auto& e : fs::directory_iterator(parent)) {
-    const std::string n = e.path().filename().string();
-    if (n.rfind(".ff-", 0) == 0) out.push_back(n);
-  }
-  return out;
+  return flatflight::testing::temporaries(parent);
 }
 
 void commit_set(const fs::path& dir, const Files& files, const io::OutputSetOptions& o = {}) {
@@ -82,12 +70,7 @@ void commit_set(const fs::path& dir, const Files& files, const io::OutputSetOpti
 
 template <class F>
 std::string refusal(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "<no InputError>";
+  return flatflight::testing::input_error(f);
 }
 
 }  // namespace

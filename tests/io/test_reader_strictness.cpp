@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/expect_error.hpp"
 #include "flatflight/error.hpp"
 #include "flatflight/io/trajectory_json.hpp"
 #include "flatflight/io/waypoints.hpp"
@@ -15,20 +16,11 @@ namespace {
 namespace io = flatflight::io;
 using flatflight::InputError;
 
-struct Error {
-  bool thrown = false;
-  std::string field, what;
-  int line = 0;
-};
+using Error = flatflight::testing::Thrown;
 
 template <class F>
 Error error_of(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return {true, e.field(), e.what(), e.line()};
-  }
-  return {};
+  return flatflight::testing::thrown_by(f);
 }
 
 const std::string kGood = R"({
@@ -52,7 +44,7 @@ std::string insert_after_line(const std::string& text, int line, const std::stri
 }  // namespace
 
 TEST(ReaderStrictness, DuplicateJsonKeysAreErrors) {
-  ASSERT_FALSE(error_of([] { io::parse_trajectory_json(kGood, "t.json"); }).thrown);
+  ASSERT_EQ(error_of([] { io::parse_trajectory_json(kGood, "t.json"); }).kind, "nothing");
   // Every top-level key, given again after "coefficients": [...] closes.
   for (const std::string& key :
        std::vector<std::string>{"format", "version", "dimension", "degree", "axes", "durations",
@@ -67,7 +59,7 @@ TEST(ReaderStrictness, DuplicateJsonKeysAreErrors) {
     const int before = key == "comment" ? 12 : 11;  // the line of the second one
     text = insert_after_line(text, before - 1, "  ,\"" + key + "\": " + value + "\n");
     const Error e = error_of([&] { io::parse_trajectory_json(text, "t.json"); });
-    ASSERT_TRUE(e.thrown) << key;
+    ASSERT_TRUE((e.kind == "InputError")) << key;
     EXPECT_EQ(e.what, "t.json:" + std::to_string(before) + ": " + key + ": given twice") << text;
   }
   // Nested objects too, and keys spelled with escapes.
@@ -107,13 +99,13 @@ TEST(ReaderStrictness, JsonErrorsAfterParsingNameTheirLine) {
 
 TEST(ReaderStrictness, ASecondYamlDocumentIsAnError) {
   const std::string doc = "waypoints:\n  - [0, 0, 1]\n  - [1, 0, 1]\n";
-  ASSERT_FALSE(error_of([&] { io::parse_waypoints_yaml(doc, "w.yaml"); }).thrown);
+  ASSERT_EQ(error_of([&] { io::parse_waypoints_yaml(doc, "w.yaml"); }).kind, "nothing");
   // Markers that do not start a second document.
   for (const std::string& ok :
        {"---\n" + doc, "%YAML 1.2\n---\n" + doc, doc + "...\n", doc + "...\n# done\n",
         "# ---\n" + doc, doc + "# ---\n", "--- # first\n" + doc}) {
     const Error e = error_of([&] { io::parse_waypoints_yaml(ok, "w.yaml"); });
-    EXPECT_FALSE(e.thrown) << ok << "\n" << e.what;
+    EXPECT_FALSE((e.kind == "InputError")) << ok << "\n" << e.what;
   }
   const std::string second =
       "a second YAML document: a waypoint file holds one (remove the "

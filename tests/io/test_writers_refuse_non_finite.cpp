@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "../support/expect_error.hpp"
+#include "../support/files.hpp"
 #include "flatflight/error.hpp"
 #include "flatflight/io/atomic_file.hpp"
 #include "flatflight/io/crazyflie_csv.hpp"
@@ -36,20 +38,11 @@ const double kBad[] = {std::numeric_limits<double>::quiet_NaN(),
                        std::numeric_limits<double>::infinity(),
                        -std::numeric_limits<double>::infinity()};
 
-struct Refusal {
-  bool thrown = false;
-  std::string field, file, message;
-  int line = 0;
-};
+using Refusal = flatflight::testing::Thrown;
 
 template <class F>
 Refusal refusal(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return {true, e.field(), e.file(), e.message(), e.line()};
-  }
-  return {};
+  return flatflight::testing::thrown_by(f);
 }
 
 // A 4-axis, degree-7, 3-piece trajectory whose pieces meet (every coefficient zero but the
@@ -82,14 +75,6 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("flatflight_finite_" + std::to_string(::getpid()) + "_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
 }  // namespace
 
 TEST(WritersRefuseNonFinite, TrajectoryJsonNamesTheCoefficientOrDuration) {
@@ -98,7 +83,7 @@ TEST(WritersRefuseNonFinite, TrajectoryJsonNamesTheCoefficientOrDuration) {
       for (int d = 0; d < 4; ++d) {
         for (const int j : {0, 3, 7}) {
           const Refusal r = refusal([&] { io::format_trajectory_json(corrupted(i, d, j, bad)); });
-          ASSERT_TRUE(r.thrown);
+          ASSERT_TRUE(r.kind == "InputError");
           EXPECT_EQ(r.field, "coefficients[" + std::to_string(d) + "][" + std::to_string(i) + "][" +
                                  std::to_string(j) + "]");
           EXPECT_EQ(r.message.rfind("is " + flatflight::format_number(bad) + ": ", 0), 0u)
@@ -120,7 +105,7 @@ TEST(WritersRefuseNonFinite, CrazyflieCsvNamesColumnAndLine) {
       for (int d = 0; d < 4; ++d) {
         for (int j = 0; j < 8; ++j) {
           const Refusal r = refusal([&] { io::format_crazyflie_csv(corrupted(i, d, j, bad)); });
-          ASSERT_TRUE(r.thrown);
+          ASSERT_TRUE(r.kind == "InputError");
           EXPECT_EQ(r.field, header[1 + 8 * d + j]);
           EXPECT_EQ(r.line, i + 2);  // the header is line 1
         }
@@ -142,7 +127,7 @@ TEST(WritersRefuseNonFinite, SamplesCsvRefusesValuesThatOverflow) {
     c[axis * 8 + 7] = 1e300;
     const PiecewisePolynomial p(4, 7, {1e10}, c);
     const Refusal r = refusal([&] { io::format_samples_csv(p, 1e-9); });
-    ASSERT_TRUE(r.thrown);
+    ASSERT_TRUE(r.kind == "InputError");
     const std::string names[] = {"x", "y", "z"};
     EXPECT_EQ(r.field, names[axis]);  // the value, first in its row to overflow
     EXPECT_EQ(r.line, 3);             // the last row: t = 1e10, after t = 0 (line 2)
@@ -151,7 +136,7 @@ TEST(WritersRefuseNonFinite, SamplesCsvRefusesValuesThatOverflow) {
     const std::vector<std::string> cols = io::samples_csv_columns(4);
     for (int d = 0; d < 4; ++d) {
       const Refusal r = refusal([&] { io::format_samples_csv(corrupted(0, d, 0, bad), 1.0); });
-      ASSERT_TRUE(r.thrown);
+      ASSERT_TRUE(r.kind == "InputError");
       EXPECT_EQ(r.field, d < 3 ? cols[1 + d] : std::string("yaw"));
       EXPECT_EQ(r.line, 2);
     }
@@ -193,7 +178,7 @@ TEST(WritersRefuseNonFinite, LogCsvNamesEveryColumn) {
       flatflight::sim::Log l = log;
       poke(l, column, bad);
       const Refusal r = refusal([&] { io::log_to_csv(l); });
-      ASSERT_TRUE(r.thrown) << header[column];
+      ASSERT_TRUE(r.kind == "InputError") << header[column];
       if (column == 7) {  // a spoilt R_WB spoils some quaternion component
         EXPECT_EQ(r.field.front(), 'q');
         EXPECT_EQ(r.field.size(), 2u);
@@ -209,7 +194,7 @@ TEST(WritersRefuseNonFinite, JsonTextNamesTheKeyPath) {
   for (const double bad : kBad) {
     nlohmann::json j = {{"a", 1.5}, {"gains", {{"position", {1.0, 2.0, bad}}}}};
     const Refusal r = refusal([&] { io::json_text(j, "summary.json"); });
-    ASSERT_TRUE(r.thrown);
+    ASSERT_TRUE(r.kind == "InputError");
     EXPECT_EQ(r.field, "gains.position[2]");
     EXPECT_EQ(r.file, "summary.json");
     EXPECT_EQ(r.message.rfind("is " + flatflight::format_number(bad) + ": ", 0), 0u);
@@ -231,7 +216,7 @@ TEST(WritersRefuseNonFinite, CsvTableNamesColumnAndLineAndStaysWhole) {
       std::vector<double> row = {1.0, 2.0, 3.0};
       row[static_cast<std::size_t>(c)] = bad;
       const Refusal r = refusal([&] { t.add_row(row); });
-      ASSERT_TRUE(r.thrown);
+      ASSERT_TRUE(r.kind == "InputError");
       EXPECT_EQ(r.field, std::string(1, "tab"[c]));
       EXPECT_EQ(r.line, 3);
       EXPECT_EQ(t.text(), before);
@@ -246,7 +231,7 @@ TEST(WritersRefuseNonFinite, CsvTableNamesColumnAndLineAndStaysWhole) {
 // Through the path-taking writers: the refusal names the file, and nothing is written (an
 // earlier file stays as it was).
 TEST(WritersRefuseNonFinite, FileWritersNameTheFileAndWriteNothing) {
-  const fs::path dir = temp_dir("files");
+  const fs::path dir = flatflight::testing::fresh_folder("finite_files");
   const PiecewisePolynomial bad = corrupted(1, 2, 3, std::nan(""));
   const std::string earlier = "earlier\n";
   for (const auto format : {io::TrajectoryFormat::json, io::TrajectoryFormat::crazyflie,
@@ -254,7 +239,7 @@ TEST(WritersRefuseNonFinite, FileWritersNameTheFileAndWriteNothing) {
     const fs::path out = dir / ("t." + io::to_string(format));
     io::write_file_atomically(out, earlier);
     const Refusal r = refusal([&] { io::write_trajectory(out, bad, format); });
-    ASSERT_TRUE(r.thrown) << io::to_string(format);
+    ASSERT_TRUE(r.kind == "InputError") << io::to_string(format);
     EXPECT_EQ(r.file, out.string());
     std::ifstream in(out);
     EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), earlier);

@@ -5,13 +5,14 @@
 
 #include "flatflight/error.hpp"
 
-namespace flatflight::hardening {
+namespace flatflight::testing {
 
 struct Thrown {
   std::string kind;  // "InputError", "other", or "nothing"
   std::string what;
   std::string field, file;
   int line = 0;
+  std::string message;  // InputError::message(): what() without file, line and field
 };
 
 template <class F>
@@ -19,11 +20,11 @@ Thrown thrown_by(F&& f) {
   try {
     f();
   } catch (const InputError& e) {
-    return {"InputError", e.what(), e.field(), e.file(), e.line()};
+    return {"InputError", e.what(), e.field(), e.file(), e.line(), e.message()};
   } catch (const std::exception& e) {
-    return {"other", e.what(), {}, {}, 0};
+    return {"other", e.what(), {}, {}, 0, {}};
   }
-  return {"nothing", {}, {}, {}, 0};
+  return {"nothing", {}, {}, {}, 0, {}};
 }
 
 // The InputError's what(), or a marker naming what happened instead (so a failure says it).
@@ -34,4 +35,4 @@ std::string input_error(F&& f) {
   return "<" + t.kind + (t.what.empty() ? "" : ": " + t.what) + ">";
 }
 
-}  // namespace flatflight::hardening
+}  // namespace flatflight::testing
