@@ -279,10 +279,11 @@ void OutputSet::add(std::string_view name, std::string_view contents) {
 
 void OutputSet::commit() {
   if (committed_) throw std::logic_error("OutputSet: committed twice");
+  std::vector<std::string> added;
   for (std::size_t k = 0; k < files_.size(); ++k) {
-    if (!added_[k]) throw std::logic_error("OutputSet: '" + files_[k] + "' was never added");
+    if (added_[k]) added.push_back(files_[k]);
   }
-  nlohmann::json manifest = {{"format", kManifestFormat}, {"version", 1}, {"files", files_}};
+  nlohmann::json manifest = {{"format", kManifestFormat}, {"version", 1}, {"files", added}};
   const std::string text =
       manifest.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
   {

@@ -10,19 +10,19 @@
 namespace flatflight::io {
 
 TrajectoryFormat parse_trajectory_format(const std::string& name) {
-  if (name == "json") return TrajectoryFormat::json;
-  if (name == "crazyflie") return TrajectoryFormat::crazyflie;
-  if (name == "samples") return TrajectoryFormat::samples;
+  if (name == "json") return TrajectoryFormat::kJson;
+  if (name == "crazyflie") return TrajectoryFormat::kCrazyflie;
+  if (name == "samples") return TrajectoryFormat::kSamples;
   throw InputError("format", "expected json, crazyflie or samples, got " + quote_token(name));
 }
 
 std::string to_string(TrajectoryFormat format) {
   switch (format) {
-    case TrajectoryFormat::json:
+    case TrajectoryFormat::kJson:
       return "json";
-    case TrajectoryFormat::crazyflie:
+    case TrajectoryFormat::kCrazyflie:
       return "crazyflie";
-    case TrajectoryFormat::samples:
+    case TrajectoryFormat::kSamples:
       return "samples";
   }
   return "unknown";
@@ -50,11 +50,11 @@ std::string format_trajectory(const trajectory::PiecewisePolynomial& trajectory,
                               TrajectoryFormat format, const TrajectoryWriteOptions& options,
                               std::vector<std::string>* warnings) {
   switch (format) {
-    case TrajectoryFormat::json:
+    case TrajectoryFormat::kJson:
       return format_trajectory_json(trajectory);
-    case TrajectoryFormat::crazyflie:
+    case TrajectoryFormat::kCrazyflie:
       return format_crazyflie_csv(trajectory, warnings);
-    case TrajectoryFormat::samples:
+    case TrajectoryFormat::kSamples:
       return format_samples_csv(trajectory, options.sample_rate);
   }
   throw InputError("format", "unknown trajectory format");

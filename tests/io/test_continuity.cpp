@@ -30,7 +30,7 @@ namespace io = flatflight::io;
 using flatflight::InputError;
 using flatflight::trajectory::PiecewisePolynomial;
 
-const fs::path kTraj0 = fs::path(FLATFLIGHT_SOURCE_DIR) / "tests" / "data" / "crazyswarm-traj0.csv";
+const fs::path kTraj0 = fs::path(FLATFLIGHT_TEST_DATA_DIR) / "crazyswarm-traj0.csv";
 const char* const kAxes[] = {"x", "y", "z", "yaw"};
 const char* const kQuantity[4][5] = {
     {"position", "velocity", "acceleration", "jerk", "snap"},

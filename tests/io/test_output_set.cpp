@@ -266,11 +266,21 @@ TEST(OutputSet, MisuseIsAProgrammingError) {
   EXPECT_THROW(io::OutputSet(dir / "r", {"a", "a"}), std::invalid_argument);
   EXPECT_THROW(io::OutputSet(dir / "r", {io::kOutputSetManifest}), std::invalid_argument);
   EXPECT_THROW(io::OutputSet(dir / "r", {".."}), std::invalid_argument);
-  io::OutputSet set(dir / "r", {"a", "b"});
-  EXPECT_THROW(set.add("c", ""), std::invalid_argument);
-  set.add("a", "");
-  EXPECT_THROW(set.add("a", ""), std::invalid_argument);
-  EXPECT_THROW(set.commit(), std::logic_error);  // b was never added
+  {
+    io::OutputSet set(dir / "r", {"a", "b"});
+    EXPECT_THROW(set.add("c", ""), std::invalid_argument);
+    set.add("a", "");
+    EXPECT_THROW(set.add("a", ""), std::invalid_argument);
+    set.commit();  // b may be held but was not added: the set is a alone
+    EXPECT_THROW(set.commit(), std::logic_error);
+    EXPECT_THROW(set.add("b", ""), std::logic_error);
+  }
+  const auto manifest = nlohmann::json::parse(slurp(dir / "r" / io::kOutputSetManifest));
+  EXPECT_EQ(manifest["files"], nlohmann::json({"a"}));
+  // b, written into the folder after the commit (as a report is), does not stop the next set.
+  put(dir / "r" / "b", "report");
+  commit_set(dir / "r", {{"a", "2"}, {"b", "3"}});
+  EXPECT_EQ(set_files(dir / "r"), (Files{{"a", "2"}, {"b", "3"}}));
   fs::remove_all(dir);
 }
 

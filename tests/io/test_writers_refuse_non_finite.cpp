@@ -202,8 +202,8 @@ TEST(WritersRefuseNonFinite, JsonTextNamesTheKeyPath) {
     EXPECT_EQ(refusal([&] { io::json_text(nlohmann::json::array({0.0, bad})); }).field, "[1]");
   }
   // nlohmann::json would write these as null: null is refused too.
-  EXPECT_EQ(refusal([&] { io::json_text({{"x", nullptr}}); }).field, "x");
-  EXPECT_EQ(io::json_text({{"x", 0.1}, {"n", 3}, {"s", "\xff"}}),
+  EXPECT_EQ(refusal([&] { io::json_text(nlohmann::json{{"x", nullptr}}); }).field, "x");
+  EXPECT_EQ(io::json_text(nlohmann::json{{"x", 0.1}, {"n", 3}, {"s", "\xff"}}),
             "{\n  \"n\": 3,\n  \"s\": \"\xEF\xBF\xBD\",\n  \"x\": 0.1\n}\n");
 }
 
@@ -253,7 +253,9 @@ TEST(WritersRefuseNonFinite, FileWritersNameTheFileAndWriteNothing) {
   {
     io::OutputSet set(dir / "set", {"summary.json"});
     const Refusal r = refusal([&] {
-      set.add_formatted("summary.json", [] { return io::json_text({{"rms", std::nan("")}}); });
+      set.add_formatted("summary.json", [] {
+        return io::json_text(nlohmann::json{{"rms", std::nan("")}});
+      });
     });
     EXPECT_EQ(r.file, (dir / "set" / "summary.json").string());
     EXPECT_EQ(r.field, "rms");

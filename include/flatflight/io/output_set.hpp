@@ -22,10 +22,10 @@
 //
 // The target is replaced as a whole, so it is refused (InputError(field, ...)) when it holds
 // anything but a previous output set: files its manifest lists, or files this set declares
-// (an output folder written before manifests existed). A link to a folder is followed (the
-// folder it points to is replaced; the link stays); the replaced folder's permission bits
-// are kept. Missing parent folders are created, and removed again when the set is not
-// committed.
+// (an output folder written before manifests existed, or a report written after a commit). A link
+// to a folder is followed (the folder it points to is replaced; the link stays); the replaced
+// folder's permission bits are kept. Missing parent folders are created, and removed again when the
+// set is not committed.
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -46,7 +46,9 @@ struct OutputSetOptions {
 
 class OutputSet {
  public:
-  // `files`: the plain file names the set will hold (no '/', not the manifest, each once).
+  // `files`: the plain file names the set may hold (no '/', not the manifest, each once):
+  // those it adds, and those the command writes into the folder after the commit (a report
+  // built from the committed files), which a later set for the folder may then replace.
   // Throws InputError(field, ...) for a target that is a file or holds other files, and for
   // an input inside it; std::runtime_error when the staging folder cannot be created.
   OutputSet(std::filesystem::path folder, std::vector<std::string> files,
@@ -75,7 +77,7 @@ class OutputSet {
     }
     add(name, contents);
   }
-  // Swaps the staged set in (every declared file must have been added). Throws InputError
+  // Swaps the staged set in: the files added, listed in the manifest. Throws InputError
   // when the target changed meanwhile so that it would now be refused, std::runtime_error
   // when the system fails; the target then still holds its previous set.
   void commit();

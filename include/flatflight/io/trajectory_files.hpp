@@ -11,9 +11,9 @@
 namespace flatflight::io {
 
 enum class TrajectoryFormat {
-  json,       // io/trajectory_json.hpp
-  crazyflie,  // io/crazyflie_csv.hpp
-  samples,    // io/samples_csv.hpp (write only)
+  kJson,       // io/trajectory_json.hpp
+  kCrazyflie,  // io/crazyflie_csv.hpp
+  kSamples,    // io/samples_csv.hpp (write only)
 };
 
 // "json", "crazyflie", "samples"; InputError("format") otherwise.
@@ -28,7 +28,7 @@ trajectory::PiecewisePolynomial read_trajectory(const std::filesystem::path& pat
                                                 std::vector<std::string>* warnings = nullptr);
 
 struct TrajectoryWriteOptions {
-  double sample_rate = 100.0;  // Hz, for TrajectoryFormat::samples
+  double sample_rate = 100.0;  // Hz, for TrajectoryFormat::kSamples
 };
 
 // The file's text, as write_trajectory writes it (for io::OutputSet); warnings appended.
