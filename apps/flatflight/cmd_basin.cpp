@@ -107,7 +107,8 @@ int cmd_basin(const Arguments& argv) {
   }
   sim::validate(o);
   // Refuses an output folder that cannot be replaced as a whole before the trials run.
-  io::OutputSet outputs(out_dir, {"trials.csv", "summary.json"}, {.inputs = {}, .field = "--out"});
+  io::OutputSet outputs(out_dir, {"trials.csv", "summary.json", "report.html"},
+                        {.inputs = {}, .field = "--out"});
 
   // Froude scaling keeps the closed loop dynamically similar: rates x S^(-1/2).
   control::GeometricGains gains;
@@ -192,12 +193,16 @@ int cmd_basin(const Arguments& argv) {
   j["guarantee_boundary"] = basin_guarantee_boundary(vehicle, gains);
 
   outputs.add_formatted("summary.json", [&] { return io::json_text(j); });
+  const int report = add_run_report("basin", outputs);
   outputs.commit();
   std::printf("%ld trials, %ld converged (%.1f%%), %ld guaranteed, %ld counter-examples\n",
               n.trials, n.converged,
               100.0 * static_cast<double>(n.converged) / static_cast<double>(n.trials),
               n.tracking_guaranteed, n.tracking_counterexamples);
-  return write_run_report("basin", out_dir);
+  if (report == 0 && io::report_bundle_available()) {
+    std::printf("report: %s\n", outputs.path("report.html").string().c_str());
+  }
+  return report;
 }
 
 }  // namespace flatflight::cli

@@ -103,7 +103,7 @@ int cmd_fly(const Arguments& argv) {
 
   const std::string source = from_file ? args.string("trajectory") : args.positionals()[0];
   // Refuses an output folder that cannot be replaced as a whole before any work. The set may
-  // also hold the waypoint file's world and the report written after it.
+  // also hold the waypoint file's world and the report of the run.
   std::vector<std::string> names = io::flight_file_names();
   names.insert(names.end(), {"world.json", "report.html"});
   io::OutputSet outputs(out_dir, names, {.inputs = {source}, .field = "--out"});
@@ -137,6 +137,7 @@ int cmd_fly(const Arguments& argv) {
   if (const auto world = from_file ? std::nullopt : world_beside(source)) {
     outputs.add("world.json", io::read_file(*world));
   }
+  const int report = add_run_report("fly", outputs);
   outputs.commit();
   const bool geometric = settings.controller == sim::ControllerKind::kGeometric;
   std::printf(
@@ -148,7 +149,9 @@ int cmd_fly(const Arguments& argv) {
       g(m.max_position_error).c_str(), g(m.max_position_error_time).c_str(),
       g(m.final_position_error).c_str(), g(m.max_tilt * 180.0 / std::numbers::pi).c_str());
   std::printf("outputs: %s/{trajectory.json, log.csv, summary.json}\n", out_dir.string().c_str());
-  const int report = write_run_report("fly", out_dir);
+  if (report == 0 && io::report_bundle_available()) {
+    std::printf("report: %s\n", outputs.path("report.html").string().c_str());
+  }
   if (flight.diverged()) {
     std::fprintf(stderr, "flatflight fly: error: %s (outputs kept up to then)\n",
                  flight.simulation.message.c_str());

@@ -38,6 +38,22 @@ int write_run_report(const std::string& command, const fs::path& dir,
   }
 }
 
+int add_run_report(const std::string& command, io::OutputSet& outputs,
+                   const io::ReportOptions& options) {
+  if (!io::report_bundle_available()) {
+    std::fprintf(stderr, "flatflight %s: note: no report.html: %s\n", command.c_str(),
+                 io::report_bundle_missing_message());
+    return 0;
+  }
+  try {
+    outputs.add("report.html", io::report_html(io::report_data_json(outputs.staged_folder(), options)));
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "flatflight %s: error: report: %s\n", command.c_str(), e.what());
+    return 1;
+  }
+}
+
 std::optional<fs::path> world_beside(const fs::path& waypoints) {
   fs::path world = waypoints;
   world.replace_extension(".world.json");

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "flatflight/control/geometric.hpp"
+#include "flatflight/io/output_set.hpp"
 #include "flatflight/io/report.hpp"
 #include "flatflight/model/vehicle.hpp"
 #include "flatflight/trajectory/piecewise_polynomial.hpp"
@@ -20,6 +21,13 @@ namespace flatflight::cli {
 int write_run_report(const std::string& command, const std::filesystem::path& dir,
                      const io::ReportOptions& options = {},
                      const std::optional<std::filesystem::path>& output = {});
+
+// Adds report.html, built from the files staged in `outputs`, to the set, so that the report
+// is committed with the outputs it shows. Returns 0, or 1 after one "error:" line on stderr
+// when the report cannot be built (the set is then committed without it). Without the
+// bundle it prints why on stderr and returns 0.
+int add_run_report(const std::string& command, io::OutputSet& outputs,
+                   const io::ReportOptions& options = {});
 
 // A waypoint file's world for the report: WAYPOINTS' sibling STEM.world.json (docs/report.md),
 // when it exists; copy_world_beside copies it to DIR/world.json and returns whether it did.

@@ -259,6 +259,8 @@ std::filesystem::path OutputSet::path(std::string_view name) const {
   return given_ / std::string(name);
 }
 
+std::filesystem::path OutputSet::staged_folder() const { return parent_ / staging_; }
+
 void OutputSet::add(std::string_view name, std::string_view contents) {
   const auto it = std::find(files_.begin(), files_.end(), name);
   if (it == files_.end()) {

@@ -19,6 +19,7 @@
 #include "../support/files.hpp"
 #include "../support/run_cli.hpp"
 #include "flatflight/io/atomic_file.hpp"
+#include "flatflight/io/report.hpp"
 #include "flatflight/io/output_set.hpp"
 
 namespace flatflight::hardening {
@@ -75,10 +76,15 @@ TEST(OutputsCli, FlyReplacesItsFolderAsOneSetAndRefusesOtherFolders) {
   const fs::path run = dir / "run";
   ASSERT_EQ(run_cli("fly " + w.string() + " --out " + run.string()).exit_code, 0);
   const Files first = folder(run);
-  EXPECT_EQ(first.size(), 4u);  // trajectory.json, log.csv, summary.json and the manifest
+  // trajectory.json, log.csv, summary.json, the manifest and, with the bundle, report.html
+  const std::size_t files = io::report_bundle_available() ? 5u : 4u;
+  EXPECT_EQ(first.size(), files);
+  if (io::report_bundle_available()) {
+    EXPECT_EQ(first.count("report.html"), 1u);
+  }
   ASSERT_EQ(run_cli("fly " + w.string() + " --out " + run.string() + " --settle 2").exit_code, 0);
   const Files second = folder(run);
-  EXPECT_EQ(second.size(), 4u);
+  EXPECT_EQ(second.size(), files);
   EXPECT_NE(second.at("log.csv"), first.at("log.csv"));
   EXPECT_TRUE(leftovers(dir).empty());
   // The waypoint file inside the folder: refused, nothing flown, nothing changed.
@@ -105,7 +111,7 @@ TEST(OutputsCli, FlyReplacesItsFolderAsOneSetAndRefusesOtherFolders) {
                 .exit_code,
             0);
   const Files basin = folder(run);
-  EXPECT_EQ(basin.size(), 3u);
+  EXPECT_EQ(basin.size(), files - 1);  // trials.csv, summary.json, the manifest, report.html
   EXPECT_EQ(basin.count("trials.csv"), 1u);
   EXPECT_EQ(basin.count("trajectory.json"), 0u);
   EXPECT_TRUE(leftovers(dir).empty());

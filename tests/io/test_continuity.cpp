@@ -344,7 +344,7 @@ TEST(Continuity, OurOwnOutputsReadBack) {
 TEST(Continuity, ReadTrajectoryReturnsTheWarnings) {
   const fs::path path =
       fs::temp_directory_path() / ("flatflight_continuity_" + std::to_string(::getpid()) + ".json");
-  io::write_trajectory(path, planned(2, 3, 3, 4), io::TrajectoryFormat::json);
+  io::write_trajectory(path, planned(2, 3, 3, 4), io::TrajectoryFormat::kJson);
   std::vector<std::string> warnings;
   io::read_trajectory(path, &warnings);
   ASSERT_EQ(warnings.size(), 1u);

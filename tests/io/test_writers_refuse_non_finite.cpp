@@ -234,8 +234,8 @@ TEST(WritersRefuseNonFinite, FileWritersNameTheFileAndWriteNothing) {
   const fs::path dir = flatflight::testing::fresh_folder("finite_files");
   const PiecewisePolynomial bad = corrupted(1, 2, 3, std::nan(""));
   const std::string earlier = "earlier\n";
-  for (const auto format : {io::TrajectoryFormat::json, io::TrajectoryFormat::crazyflie,
-                            io::TrajectoryFormat::samples}) {
+  for (const auto format : {io::TrajectoryFormat::kJson, io::TrajectoryFormat::kCrazyflie,
+                            io::TrajectoryFormat::kSamples}) {
     const fs::path out = dir / ("t." + io::to_string(format));
     io::write_file_atomically(out, earlier);
     const Refusal r = refusal([&] { io::write_trajectory(out, bad, format); });

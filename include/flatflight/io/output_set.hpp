@@ -22,7 +22,7 @@
 //
 // The target is replaced as a whole, so it is refused (InputError(field, ...)) when it holds
 // anything but a previous output set: files its manifest lists, or files this set declares
-// (an output folder written before manifests existed, or a report written after a commit). A link
+// (an output folder written before manifests existed). A link
 // to a folder is followed (the folder it points to is replaced; the link stays); the replaced
 // folder's permission bits are kept. Missing parent folders are created, and removed again when the
 // set is not committed.
@@ -47,8 +47,10 @@ struct OutputSetOptions {
 class OutputSet {
  public:
   // `files`: the plain file names the set may hold (no '/', not the manifest, each once):
-  // those it adds, and those the command writes into the folder after the commit (a report
-  // built from the committed files), which a later set for the folder may then replace.
+  // those it adds, and those it may add in another run (a report.html, left out when the
+  // report bundle is not built), which a later set for the folder may then replace. A file
+  // derived from the outputs (the run report) is built from staged_folder() and added
+  // before the commit, so that it is committed with them.
   // Throws InputError(field, ...) for a target that is a file or holds other files, and for
   // an input inside it; std::runtime_error when the staging folder cannot be created.
   OutputSet(std::filesystem::path folder, std::vector<std::string> files,
@@ -84,6 +86,9 @@ class OutputSet {
 
   // Where a file is once committed (the target folder as given / name).
   std::filesystem::path path(std::string_view name) const;
+  // The staging folder holding the files added so far, for a file derived from them that
+  // belongs to the same set (the run report, read from the staged outputs).
+  std::filesystem::path staged_folder() const;
   const std::filesystem::path& folder() const { return given_; }
   bool committed() const { return committed_; }
 
