@@ -6,12 +6,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include "args.hpp"
 #include "commands.hpp"
 #include "flatflight/error.hpp"
+#include "flatflight/io/atomic_file.hpp"
 #include "flatflight/io/flight_files.hpp"
+#include "flatflight/io/output_set.hpp"
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/io/waypoints.hpp"
 #include "flatflight/model/presets.hpp"
@@ -48,7 +51,7 @@ std::vector<OptionSpec> specs() {
       {"settle", true,
        "--settle S            keep flying this long after the trajectory ends (default " +
            g(d.settle) + ")"},
-      {"out", true, "--out DIR             output folder (created; files replaced atomically)"},
+      {"out", true, "--out DIR             output folder (created; replaced as one set)"},
   };
 }
 
@@ -98,14 +101,20 @@ int cmd_fly(const Arguments& argv) {
   const model::Vehicle vehicle = model::preset(args.string_or("vehicle", "crazyflie"));
   const sim::FlightSettings settings = settings_from(args);
 
+  const std::string source = from_file ? args.string("trajectory") : args.positionals()[0];
+  // Refuses an output folder that cannot be replaced as a whole before any work. The set may
+  // also hold the waypoint file's world and the report of the run.
+  std::vector<std::string> names = io::flight_file_names();
+  names.insert(names.end(), {"world.json", "report.html"});
+  io::OutputSet outputs(out_dir, names, {.inputs = {source}, .field = "--out"});
+
   // 1. The trajectory.
   trajectory::PiecewisePolynomial traj;
-  std::string source;
   if (from_file) {
-    source = args.string("trajectory");
-    traj = io::read_trajectory(source);
+    std::vector<std::string> warnings;
+    traj = io::read_trajectory(source, &warnings);
+    for (const auto& w : warnings) std::fprintf(stderr, "flatflight fly: warning: %s\n", w.c_str());
   } else {
-    source = args.positionals()[0];
     const io::WaypointFile file = io::read_waypoints(source);
     const planning::PlannedTrajectory plan = planning::plan_waypoints(file);
     traj = plan.trajectory;
@@ -124,8 +133,12 @@ int cmd_fly(const Arguments& argv) {
               feasibility.feasible ? "within every rotor, rate, tilt and speed limit"
                                    : feasibility.describe().c_str());
 
-  io::write_flight(out_dir, flight, source);
-  if (!from_file) copy_world_beside(source, out_dir);
+  io::add_flight(outputs, flight, source);
+  if (const auto world = from_file ? std::nullopt : world_beside(source)) {
+    outputs.add("world.json", io::read_file(*world));
+  }
+  const int report = add_run_report("fly", outputs);
+  outputs.commit();
   const bool geometric = settings.controller == sim::ControllerKind::kGeometric;
   std::printf(
       "flight (%s controller%s, %g Hz control, %g s physics step): RMS position error "
@@ -136,7 +149,9 @@ int cmd_fly(const Arguments& argv) {
       g(m.max_position_error).c_str(), g(m.max_position_error_time).c_str(),
       g(m.final_position_error).c_str(), g(m.max_tilt * 180.0 / std::numbers::pi).c_str());
   std::printf("outputs: %s/{trajectory.json, log.csv, summary.json}\n", out_dir.string().c_str());
-  const int report = write_run_report("fly", out_dir);
+  if (report == 0 && io::report_bundle_available()) {
+    std::printf("report: %s\n", outputs.path("report.html").string().c_str());
+  }
   if (flight.diverged()) {
     std::fprintf(stderr, "flatflight fly: error: %s (outputs kept up to then)\n",
                  flight.simulation.message.c_str());

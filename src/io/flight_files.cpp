@@ -2,9 +2,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "flatflight/io/atomic_file.hpp"
+#include "flatflight/io/json_output.hpp"
 #include "flatflight/io/log_csv.hpp"
-#include "flatflight/io/trajectory_files.hpp"
+#include "flatflight/io/trajectory_json.hpp"
 
 namespace flatflight::io {
 
@@ -30,17 +30,26 @@ std::string flight_summary_json(const sim::FlightResult& f, const std::string& s
       {"diverged", f.simulation.diverged},
       {"message", f.simulation.message},
   };
-  return summary.dump(2) + "\n";
+  return json_text(summary);
+}
+
+std::vector<std::string> flight_file_names() {
+  return {"trajectory.json", "log.csv", "summary.json"};
+}
+
+void add_flight(OutputSet& outputs, const sim::FlightResult& flight, const std::string& source) {
+  outputs.add_formatted("trajectory.json",
+                        [&] { return format_trajectory_json(flight.trajectory); });
+  outputs.add_formatted("log.csv", [&] { return log_to_csv(flight.log()); });
+  outputs.add_formatted("summary.json", [&] { return flight_summary_json(flight, source); });
 }
 
 FlightFiles write_flight(const std::filesystem::path& dir, const sim::FlightResult& flight,
                          const std::string& source) {
-  std::filesystem::create_directories(dir);
-  const FlightFiles files{dir / "trajectory.json", dir / "log.csv", dir / "summary.json"};
-  write_trajectory(files.trajectory, flight.trajectory, TrajectoryFormat::kJson);
-  write_log_csv(files.log, flight.log());
-  write_file_atomically(files.summary, flight_summary_json(flight, source));
-  return files;
+  OutputSet outputs(dir, flight_file_names(), {.inputs = {}, .field = "dir"});
+  add_flight(outputs, flight, source);
+  outputs.commit();
+  return {dir / "trajectory.json", dir / "log.csv", dir / "summary.json"};
 }
 
 }  // namespace flatflight::io
