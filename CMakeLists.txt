@@ -55,6 +55,11 @@ target_link_libraries(flatflight PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_options(flatflight PRIVATE ${FLATFLIGHT_WARNINGS})
 set_target_properties(flatflight PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME flatflight)
+# The batched kernels (src/sim/batch_kernel.cpp): sqrt without errno, or GCC does not
+# vectorise their loops; no floating-point contraction, so that every instruction set the
+# kernels are dispatched to gives the same bits.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/sim/batch_kernel.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
 
 if(FLATFLIGHT_BUILD_APPS)
   file(GLOB FLATFLIGHT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/flatflight/*.cpp)

@@ -1,6 +1,7 @@
 #include "flatflight/sim/monte_carlo.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <numbers>
@@ -54,38 +55,67 @@ void validate(const MonteCarloOptions& o) {
   }
 }
 
+TrialInitial sample_initial_condition(const MonteCarloOptions& o, long i) {
+  std::mt19937_64 gen(splitmix64(o.seed ^ splitmix64(static_cast<std::uint64_t>(i))));
+  TrialInitial t;
+  t.R_WB = math::random_rotation(gen);
+  // Uniform axis: the third column of another Haar rotation is uniform on the sphere.
+  const Eigen::Vector3d axis = math::random_rotation(gen).col(2);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  t.omega_B = o.max_body_rate * u(gen) * axis;
+  return t;
+}
+
 std::vector<TrialInitial> sample_initial_conditions(const MonteCarloOptions& o) {
   validate(o);
   std::vector<TrialInitial> out(static_cast<std::size_t>(o.trials));
-  for (long i = 0; i < o.trials; ++i) {
-    std::mt19937_64 gen(splitmix64(o.seed ^ splitmix64(static_cast<std::uint64_t>(i))));
-    TrialInitial& t = out[static_cast<std::size_t>(i)];
-    t.R_WB = math::random_rotation(gen);
-    // Uniform axis: the third column of another Haar rotation is uniform on the sphere.
-    const Eigen::Vector3d axis = math::random_rotation(gen).col(2);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    t.omega_B = o.max_body_rate * u(gen) * axis;
-  }
+  for (long i = 0; i < o.trials; ++i) out[static_cast<std::size_t>(i)] = sample_initial_condition(o, i);
   return out;
 }
 
-TrialOutcome run_trial(const model::Vehicle& vehicle, const BasinController& controller,
-                       const TrialInitial& initial, const control::Reference& reference,
-                       const control::GeometricGains& basin_gains, const MonteCarloOptions& o) {
-  const Eigen::Matrix3d R_hover = math::rotation_from_euler_zxy({0.0, 0.0, reference.yaw});
+namespace {
+
+// What a trial records before it flies: the initial attitude error, rate and margins.
+TrialOutcome initial_outcome(const model::Vehicle& vehicle, const TrialInitial& initial,
+                             const Eigen::Matrix3d& R_hover,
+                             const control::GeometricGains& basin_gains) {
   TrialOutcome out;
   out.angle = math::rotation_angle(R_hover.transpose() * initial.R_WB);
   out.omega_norm = initial.omega_B.norm();
   out.margins = control::basin_margins(initial.R_WB, R_hover, initial.omega_B, vehicle.inertia(),
                                        basin_gains);
+  return out;
+}
 
+model::State initial_state(const model::Vehicle& vehicle, const TrialInitial& initial,
+                           const control::Reference& reference) {
   model::State s = model::hover_state(vehicle, reference.position);
   s.R_WB = initial.R_WB;
   s.omega_B = initial.omega_B;
-  const model::Integrator integrator(vehicle, o.physics_dt);
-  const long substeps = std::lround(1.0 / (o.control_rate * o.physics_dt));
+  return s;
+}
+
+// Control steps of a trial, physics steps per control step, and the first control step of
+// the convergence window.
+struct Schedule {
+  long substeps, steps, window_start;
+};
+Schedule schedule(const MonteCarloOptions& o) {
   const long steps = std::lround(o.duration * o.control_rate);
-  const long window_start = steps - std::lround(o.criterion.window * o.control_rate);
+  return {std::lround(1.0 / (o.control_rate * o.physics_dt)), steps,
+          steps - std::lround(o.criterion.window * o.control_rate)};
+}
+
+}  // namespace
+
+TrialOutcome run_trial(const model::Vehicle& vehicle, const BasinController& controller,
+                       const TrialInitial& initial, const control::Reference& reference,
+                       const control::GeometricGains& basin_gains, const MonteCarloOptions& o) {
+  const Eigen::Matrix3d R_hover = math::rotation_from_euler_zxy({0.0, 0.0, reference.yaw});
+  TrialOutcome out = initial_outcome(vehicle, initial, R_hover, basin_gains);
+  model::State s = initial_state(vehicle, initial, reference);
+  const model::Integrator integrator(vehicle, o.physics_dt);
+  const auto [substeps, steps, window_start] = schedule(o);
   const ConvergenceCriterion& c = o.criterion;
   bool inside = true;
   model::RotorSpeedCommand command;
@@ -140,6 +170,172 @@ std::vector<TrialOutcome> run_trials(const model::Vehicle& vehicle,
     for (auto& t : pool) t.join();
   }
   return out;
+}
+
+// ---- The study on the batched simulator ---------------------------------------------------
+//
+// Each worker thread owns a BatchSimulator of kTrialBlock members and flies blocks of
+// consecutive trials on it, start to end: the block's arrays stay in the core's caches for
+// the whole flight. At every control step the batch's own norms (|p - p_T|, |w|, |v|, the
+// finite flag) give run_trial's divergence and convergence tests; the attitude test
+// computes run_trial's rotation angle only where the trace leaves any doubt. A member that
+// diverged is parked at hover so that no NaN reaches the kernels again.
+
+namespace {
+
+constexpr std::size_t kTrialBlock = 64;
+
+struct BatchedStudy {
+  const std::vector<BatchVehicle>& vehicles;
+  const std::vector<int>& trial_vehicle;
+  const std::vector<TrialInitial>& initial;
+  const std::vector<control::GeometricGains>& margin_gains;  // per vehicle
+  const MonteCarloOptions& o;
+  std::vector<TrialOutcome>& out;
+};
+
+void fly_block(const BatchedStudy& st, BatchSimulator& sim, std::size_t first) {
+  const control::Reference reference = control::Reference::hover();
+  const Eigen::Matrix3d R_hover = math::rotation_from_euler_zxy({0.0, 0.0, reference.yaw});
+  const auto [substeps, steps, window_start] = schedule(st.o);
+  const ConvergenceCriterion& c = st.o.criterion;
+  // Above this cosine the attitude is certainly within c.attitude (the margin covers the
+  // rounding of the trace and of the angle); below it the angle is computed.
+  const double surely_inside = std::cos(c.attitude) + 1e-9;
+  const std::size_t n = std::min(kTrialBlock, st.initial.size() - first);
+  const std::size_t end = (n + BatchSimulator::kBlock - 1) / BatchSimulator::kBlock *
+                          BatchSimulator::kBlock;
+  std::array<bool, kTrialBlock> active{}, inside{}, windowed{};
+  std::array<Eigen::Matrix3d, kTrialBlock> last_R;
+  for (std::size_t j = 0; j < n; ++j) {
+    const std::size_t id = first + j;
+    const int k = st.trial_vehicle[id];
+    const model::Vehicle& v = st.vehicles[static_cast<std::size_t>(k)].vehicle;
+    st.out[id] = initial_outcome(v, st.initial[id], R_hover,
+                                 st.margin_gains[static_cast<std::size_t>(k)]);
+    sim.set_vehicle(j, k);
+    sim.set_state(j, initial_state(v, st.initial[id], reference));
+    active[j] = inside[j] = true;
+  }
+  for (std::size_t j = n; j < sim.size(); ++j) {
+    sim.set_state(j, model::hover_state(sim.vehicle(sim.vehicle_of(j)).vehicle));
+  }
+  const double* finite = sim.finite();
+  const double* position_error = sim.position_error();
+  const double* body_rate = sim.body_rate();
+  const double* speed = sim.speed();
+  long running = static_cast<long>(n);
+  for (long k = 0; k <= steps && running > 0; ++k) {
+    sim.control(0, end);
+    for (std::size_t j = 0; j < n; ++j) {
+      if (!active[j]) continue;
+      TrialOutcome& out = st.out[first + j];
+      if (finite[j] == 0.0 || position_error[j] > st.o.max_position_error ||
+          body_rate[j] > st.o.max_body_rate_bound) {
+        out.diverged = true;
+        inside[j] = active[j] = false;
+        --running;
+        sim.set_state(j, model::hover_state(sim.vehicle(sim.vehicle_of(j)).vehicle));
+        continue;
+      }
+      if (k >= window_start) {
+        Eigen::Matrix3d R;
+        for (int r = 0; r < 3; ++r)
+          for (int col = 0; col < 3; ++col) R(r, col) = sim.attitude(r, col)[j];
+        last_R[j] = R;
+        windowed[j] = true;
+        out.final_position_error = position_error[j];
+        if (inside[j]) {
+          const double cosine = 0.5 * ((R_hover.transpose() * R).trace() - 1.0);
+          const bool attitude_out =
+              cosine < surely_inside &&
+              math::rotation_angle(R_hover.transpose() * R) > c.attitude;
+          if (attitude_out || body_rate[j] > c.body_rate || speed[j] > c.speed ||
+              position_error[j] > c.position) {
+            inside[j] = false;
+          }
+        }
+      }
+    }
+    if (k == steps) break;
+    for (long s = 0; s < substeps; ++s) sim.physics(0, end);
+  }
+  for (std::size_t j = 0; j < n; ++j) {
+    TrialOutcome& out = st.out[first + j];
+    if (windowed[j]) out.final_attitude_error = math::rotation_angle(R_hover.transpose() * last_R[j]);
+    out.converged = inside[j] && !out.diverged;
+  }
+}
+
+std::vector<TrialOutcome> run_batched(const std::vector<BatchVehicle>& vehicles,
+                                      const std::vector<int>& trial_vehicle,
+                                      const std::vector<TrialInitial>& initial,
+                                      const std::vector<control::GeometricGains>& margin_gains,
+                                      const MonteCarloOptions& o) {
+  validate(o);
+  if (trial_vehicle.size() != initial.size()) {
+    throw InputError("trial_vehicle", "needs one entry per trial (" +
+                                          std::to_string(initial.size()) + "), got " +
+                                          std::to_string(trial_vehicle.size()));
+  }
+  std::vector<TrialOutcome> out(initial.size());
+  if (initial.empty()) return out;
+  BatchOptions bo;
+  bo.physics_dt = o.physics_dt;
+  bo.substeps = static_cast<int>(schedule(o).substeps);
+  bo.threads = 1;
+  // Validates the vehicles and the indices before any thread starts.
+  BatchSimulator first_sim(vehicles, std::vector<int>(kTrialBlock, 0), bo);
+  for (std::size_t j = 0; j < trial_vehicle.size(); ++j) {
+    if (trial_vehicle[j] < 0 || static_cast<std::size_t>(trial_vehicle[j]) >= vehicles.size()) {
+      throw InputError("trial_vehicle[" + std::to_string(j) + "]",
+                       "vehicle index " + std::to_string(trial_vehicle[j]) + " is not in [0, " +
+                           std::to_string(vehicles.size()) + ")");
+    }
+  }
+  const BatchedStudy study{vehicles, trial_vehicle, initial, margin_gains, o, out};
+  const std::size_t blocks = (initial.size() + kTrialBlock - 1) / kTrialBlock;
+  int threads = o.threads > 0 ? o.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::clamp(threads, 1, static_cast<int>(std::min<std::size_t>(blocks, 1024)));
+  std::atomic<std::size_t> next{0};
+  auto worker = [&](BatchSimulator& sim) {
+    for (std::size_t b = next.fetch_add(1); b < blocks; b = next.fetch_add(1)) {
+      fly_block(study, sim, b * kTrialBlock);
+    }
+  };
+  std::vector<BatchSimulator> sims;
+  sims.reserve(static_cast<std::size_t>(threads));
+  sims.push_back(std::move(first_sim));
+  for (int t = 1; t < threads; ++t) sims.emplace_back(vehicles, std::vector<int>(kTrialBlock, 0), bo);
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(threads - 1));
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, std::ref(sims[static_cast<std::size_t>(t)]));
+  worker(sims[0]);
+  for (auto& t : pool) t.join();
+  return out;
+}
+
+}  // namespace
+
+std::vector<TrialOutcome> run_trials(const model::Vehicle& vehicle,
+                                     const control::GeometricController& controller,
+                                     const std::vector<TrialInitial>& initial,
+                                     const control::GeometricGains& basin_gains,
+                                     const MonteCarloOptions& o) {
+  if (controller.inertia() != vehicle.inertia()) {
+    throw InputError("controller", "was built for another vehicle (its inertia differs)");
+  }
+  const std::vector<BatchVehicle> vehicles{{vehicle, controller.gains(), controller.options()}};
+  return run_batched(vehicles, std::vector<int>(initial.size(), 0), initial, {basin_gains}, o);
+}
+
+std::vector<TrialOutcome> run_trials(const std::vector<BatchVehicle>& vehicles,
+                                     const std::vector<int>& trial_vehicle,
+                                     const std::vector<TrialInitial>& initial,
+                                     const MonteCarloOptions& o) {
+  std::vector<control::GeometricGains> gains;
+  for (const BatchVehicle& b : vehicles) gains.push_back(b.gains);
+  return run_batched(vehicles, trial_vehicle, initial, gains, o);
 }
 
 namespace {

@@ -20,6 +20,7 @@
 #include "flatflight/control/basin.hpp"
 #include "flatflight/control/reference.hpp"
 #include "flatflight/model/dynamics.hpp"
+#include "flatflight/sim/batch.hpp"
 #include "flatflight/sim/simulator.hpp"
 
 namespace flatflight::sim {
@@ -82,6 +83,27 @@ std::vector<TrialOutcome> run_trials(const model::Vehicle& vehicle,
                                      const BasinController& controller,
                                      const std::vector<TrialInitial>& initial,
                                      const control::GeometricGains& basin_gains,
+                                     const MonteCarloOptions& options);
+
+// Trial i's initial condition: sample_initial_conditions(options)[i], drawn alone (a shard
+// of a study draws only its own trials).
+TrialInitial sample_initial_condition(const MonteCarloOptions& options, long i);
+
+// The trials flown by the geometric controller on the batched simulator (sim/batch.hpp):
+// the same outcomes as run_trials with a BasinController that calls controller.compute(),
+// several times faster. `controller` must have been built for `vehicle`.
+std::vector<TrialOutcome> run_trials(const model::Vehicle& vehicle,
+                                     const control::GeometricController& controller,
+                                     const std::vector<TrialInitial>& initial,
+                                     const control::GeometricGains& basin_gains,
+                                     const MonteCarloOptions& options);
+
+// A parameter or gain sweep on the batched simulator: trial j flies
+// vehicles[trial_vehicle[j]] (its own parameters, gains and options) from initial[j]; its
+// margins use that vehicle's gains.
+std::vector<TrialOutcome> run_trials(const std::vector<BatchVehicle>& vehicles,
+                                     const std::vector<int>& trial_vehicle,
+                                     const std::vector<TrialInitial>& initial,
                                      const MonteCarloOptions& options);
 
 // Converged fraction per bin of a quantity (angle or |w(0)|), bins of equal width on

@@ -1,0 +1,128 @@
+// The batched simulator: vehicle-steps per second (one vehicle-step: one physics step of one
+// vehicle, RK4 with exact motor lag and re-orthonormalisation, plus the geometric controller
+// and the saturating mixer at the control rate), against the single-vehicle path measured in
+// the same run. Members are hummingbirds recovering from random attitudes and body rates.
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "flatflight/control/geometric.hpp"
+#include "flatflight/math/so3.hpp"
+#include "flatflight/model/presets.hpp"
+#include "flatflight/sim/batch.hpp"
+
+namespace {
+
+using namespace flatflight;
+
+model::State tumbling(const model::Vehicle& v, std::mt19937_64& gen) {
+  model::State s = model::hover_state(v);
+  s.R_WB = math::random_rotation(gen);
+  s.omega_B = 10.0 * math::random_rotation(gen).col(0);
+  return s;
+}
+
+sim::BatchSimulator tumbling_batch(std::size_t members, const sim::BatchOptions& o) {
+  const model::Vehicle v = model::preset("hummingbird");
+  sim::BatchSimulator b(sim::BatchVehicle{v, {}, {}}, members, o);
+  std::mt19937_64 gen(1);
+  for (std::size_t i = 0; i < members; ++i) b.set_state(i, tumbling(v, gen));
+  return b;
+}
+
+void report(benchmark::State& st, std::size_t members, int substeps) {
+  const double vehicle_steps = static_cast<double>(st.iterations()) * static_cast<double>(members) *
+                               static_cast<double>(substeps);
+  st.counters["vehicle_steps_per_second"] =
+      benchmark::Counter(vehicle_steps, benchmark::Counter::kIsRate);
+  st.counters["ns_per_vehicle_step"] = benchmark::Counter(
+      vehicle_steps * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+// range(0): members; range(1): physics steps per control step (1: the controller at every
+// physics step; 4: 500 Hz control over 2 kHz physics, the Monte Carlo study's setting);
+// range(2): threads (0: all cores).
+void BM_BatchStep(benchmark::State& st) {
+  const auto members = static_cast<std::size_t>(st.range(0));
+  sim::BatchOptions o;
+  o.substeps = static_cast<int>(st.range(1));
+  o.threads = static_cast<int>(st.range(2));
+  sim::BatchSimulator b = tumbling_batch(members, o);
+  for (auto _ : st) {
+    b.step();
+    benchmark::DoNotOptimize(b.position(0));
+  }
+  report(st, members, o.substeps);
+  st.SetLabel(sim::simd_level_name(b.simd_level()));
+}
+BENCHMARK(BM_BatchStep)
+    ->ArgNames({"members", "substeps", "threads"})
+    ->Args({256, 1, 1})
+    ->Args({256, 4, 1})
+    ->Args({4096, 1, 1})
+    ->Args({4096, 1, 0})
+    ->Args({4096, 4, 0})
+    ->Args({65536, 1, 0})
+    ->UseRealTime();
+
+// The same at 512 members (every array exactly 4 KiB long) with the arrays staggered (1) or
+// whole 4 KiB pages apart (0).
+void BM_BatchArrayStagger(benchmark::State& st) {
+  sim::BatchOptions o;
+  o.substeps = 1;
+  o.stagger_arrays = st.range(0) == 1;
+  sim::BatchSimulator b = tumbling_batch(512, o);
+  for (auto _ : st) {
+    b.step();
+    benchmark::DoNotOptimize(b.position(0));
+  }
+  report(st, 512, 1);
+}
+BENCHMARK(BM_BatchArrayStagger)->ArgName("staggered")->Arg(1)->Arg(0);
+
+// Each compiled kernel: 0 portable (baseline x86-64, SSE2), 1 AVX2 + FMA, 2 AVX-512.
+void BM_BatchKernel(benchmark::State& st) {
+  const sim::SimdLevel levels[] = {sim::SimdLevel::kPortable, sim::SimdLevel::kAvx2,
+                                   sim::SimdLevel::kAvx512};
+  const sim::SimdLevel level = levels[st.range(0)];
+  if (static_cast<int>(level) > static_cast<int>(sim::detected_simd_level())) {
+    st.SkipWithError("not supported by this processor");
+    return;
+  }
+  sim::BatchOptions o;
+  o.substeps = 1;
+  o.simd = level;
+  sim::BatchSimulator b = tumbling_batch(256, o);
+  for (auto _ : st) {
+    b.step();
+    benchmark::DoNotOptimize(b.position(0));
+  }
+  report(st, 256, 1);
+  st.SetLabel(sim::simd_level_name(level));
+}
+BENCHMARK(BM_BatchKernel)->ArgName("simd")->Arg(0)->Arg(1)->Arg(2);
+
+// The single-vehicle path for the same work: controller, mixer and RK4 step for one vehicle,
+// range(0) physics steps per control step.
+void BM_SingleVehicleStep(benchmark::State& st) {
+  const model::Vehicle v = model::preset("hummingbird");
+  const control::GeometricController ctl(v);
+  const model::Integrator integrator(v, 5e-4);
+  std::mt19937_64 gen(1);
+  constexpr int kVehicles = 256;
+  std::vector<model::State> s(kVehicles);
+  for (auto& x : s) x = tumbling(v, gen);
+  const auto substeps = static_cast<int>(st.range(0));
+  const control::Reference ref = control::Reference::hover();
+  for (auto _ : st) {
+    for (auto& x : s) {
+      const model::RotorSpeedCommand cmd{model::rotor_speed_setpoints(v, ctl.compute(x, ref))};
+      for (int j = 0; j < substeps; ++j) x = integrator.step(x, cmd);
+    }
+    benchmark::DoNotOptimize(s.data());
+  }
+  report(st, kVehicles, substeps);
+}
+BENCHMARK(BM_SingleVehicleStep)->ArgName("substeps")->Arg(1)->Arg(4);
+
+}  // namespace
