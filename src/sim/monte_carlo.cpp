@@ -69,7 +69,8 @@ TrialInitial sample_initial_condition(const MonteCarloOptions& o, long i) {
 std::vector<TrialInitial> sample_initial_conditions(const MonteCarloOptions& o) {
   validate(o);
   std::vector<TrialInitial> out(static_cast<std::size_t>(o.trials));
-  for (long i = 0; i < o.trials; ++i) out[static_cast<std::size_t>(i)] = sample_initial_condition(o, i);
+  for (long i = 0; i < o.trials; ++i)
+    out[static_cast<std::size_t>(i)] = sample_initial_condition(o, i);
   return out;
 }
 
@@ -203,16 +204,16 @@ void fly_block(const BatchedStudy& st, BatchSimulator& sim, std::size_t first) {
   // rounding of the trace and of the angle); below it the angle is computed.
   const double surely_inside = std::cos(c.attitude) + 1e-9;
   const std::size_t n = std::min(kTrialBlock, st.initial.size() - first);
-  const std::size_t end = (n + BatchSimulator::kBlock - 1) / BatchSimulator::kBlock *
-                          BatchSimulator::kBlock;
+  const std::size_t end =
+      (n + BatchSimulator::kBlock - 1) / BatchSimulator::kBlock * BatchSimulator::kBlock;
   std::array<bool, kTrialBlock> active{}, inside{}, windowed{};
   std::array<Eigen::Matrix3d, kTrialBlock> last_R;
   for (std::size_t j = 0; j < n; ++j) {
     const std::size_t id = first + j;
     const int k = st.trial_vehicle[id];
     const model::Vehicle& v = st.vehicles[static_cast<std::size_t>(k)].vehicle;
-    st.out[id] = initial_outcome(v, st.initial[id], R_hover,
-                                 st.margin_gains[static_cast<std::size_t>(k)]);
+    st.out[id] =
+        initial_outcome(v, st.initial[id], R_hover, st.margin_gains[static_cast<std::size_t>(k)]);
     sim.set_vehicle(j, k);
     sim.set_state(j, initial_state(v, st.initial[id], reference));
     active[j] = inside[j] = true;
@@ -248,8 +249,7 @@ void fly_block(const BatchedStudy& st, BatchSimulator& sim, std::size_t first) {
         if (inside[j]) {
           const double cosine = 0.5 * ((R_hover.transpose() * R).trace() - 1.0);
           const bool attitude_out =
-              cosine < surely_inside &&
-              math::rotation_angle(R_hover.transpose() * R) > c.attitude;
+              cosine < surely_inside && math::rotation_angle(R_hover.transpose() * R) > c.attitude;
           if (attitude_out || body_rate[j] > c.body_rate || speed[j] > c.speed ||
               position_error[j] > c.position) {
             inside[j] = false;
@@ -262,7 +262,8 @@ void fly_block(const BatchedStudy& st, BatchSimulator& sim, std::size_t first) {
   }
   for (std::size_t j = 0; j < n; ++j) {
     TrialOutcome& out = st.out[first + j];
-    if (windowed[j]) out.final_attitude_error = math::rotation_angle(R_hover.transpose() * last_R[j]);
+    if (windowed[j])
+      out.final_attitude_error = math::rotation_angle(R_hover.transpose() * last_R[j]);
     out.converged = inside[j] && !out.diverged;
   }
 }
@@ -306,10 +307,12 @@ std::vector<TrialOutcome> run_batched(const std::vector<BatchVehicle>& vehicles,
   std::vector<BatchSimulator> sims;
   sims.reserve(static_cast<std::size_t>(threads));
   sims.push_back(std::move(first_sim));
-  for (int t = 1; t < threads; ++t) sims.emplace_back(vehicles, std::vector<int>(kTrialBlock, 0), bo);
+  for (int t = 1; t < threads; ++t)
+    sims.emplace_back(vehicles, std::vector<int>(kTrialBlock, 0), bo);
   std::vector<std::thread> pool;
   pool.reserve(static_cast<std::size_t>(threads - 1));
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker, std::ref(sims[static_cast<std::size_t>(t)]));
+  for (int t = 1; t < threads; ++t)
+    pool.emplace_back(worker, std::ref(sims[static_cast<std::size_t>(t)]));
   worker(sims[0]);
   for (auto& t : pool) t.join();
   return out;
