@@ -61,6 +61,18 @@ set_target_properties(flatflight PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/sim/batch_kernel.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
 
+# Optional MPI component: sim::ShardSession splits a Monte Carlo study across ranks
+# (mpirun -n K flatflight basin ...). On when MPI is found; the build works without it.
+find_package(MPI COMPONENTS CXX QUIET)
+include(CMakeDependentOption)
+cmake_dependent_option(FLATFLIGHT_MPI "Shard Monte Carlo studies across MPI ranks" ON
+  "MPI_CXX_FOUND" OFF)
+if(FLATFLIGHT_MPI)
+  target_link_libraries(flatflight PRIVATE MPI::MPI_CXX)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/sim/batch_shard.cpp PROPERTIES
+    COMPILE_DEFINITIONS FLATFLIGHT_HAVE_MPI=1)
+endif()
+
 if(FLATFLIGHT_BUILD_APPS)
   file(GLOB FLATFLIGHT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/flatflight/*.cpp)
   add_executable(flatflight_cli ${FLATFLIGHT_APP_SOURCES})

@@ -10,6 +10,7 @@
 #include "flatflight/math/so3.hpp"
 #include "flatflight/model/presets.hpp"
 #include "flatflight/sim/batch.hpp"
+#include "flatflight/sim/monte_carlo.hpp"
 
 namespace {
 
@@ -124,5 +125,31 @@ void BM_SingleVehicleStep(benchmark::State& st) {
   report(st, kVehicles, substeps);
 }
 BENCHMARK(BM_SingleVehicleStep)->ArgName("substeps")->Arg(1)->Arg(4);
+
+// The Monte Carlo basin study on the batch (today's settings: 5 s at 500 Hz control and
+// 2 kHz physics, 10,000 vehicle-steps a trial; hummingbird with saturation and motor lag),
+// as BM_MonteCarloTrials flies it one vehicle at a time. range(0): threads (0: all cores).
+void BM_MonteCarloBatched(benchmark::State& st) {
+  const model::Vehicle v = model::preset("hummingbird");
+  const control::GeometricController ctl(v);
+  sim::MonteCarloOptions o;
+  o.trials = 1024;
+  o.threads = static_cast<int>(st.range(0));
+  const auto init = sim::sample_initial_conditions(o);
+  for (auto _ : st) {
+    auto out = sim::run_trials(v, ctl, init, control::GeometricGains{}, o);
+    benchmark::DoNotOptimize(out);
+  }
+  const double trials = static_cast<double>(st.iterations()) * static_cast<double>(o.trials);
+  st.counters["trials_per_second"] = benchmark::Counter(trials, benchmark::Counter::kIsRate);
+  st.counters["vehicle_steps_per_second"] =
+      benchmark::Counter(trials * 10000.0, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MonteCarloBatched)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(0)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace

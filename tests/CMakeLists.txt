@@ -32,3 +32,12 @@ add_test(NAME install_downstream
     -DWORK_DIR=${PROJECT_BINARY_DIR}/install_test
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
 set_tests_properties(install_downstream PROPERTIES TIMEOUT 900)
+
+# A basin study sharded across MPI ranks writes the single-process files bit for bit
+# (skipped, exit 77, when the MPI component is not built in).
+if(TARGET flatflight_cli)
+  add_test(NAME basin_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/basin_mpi.sh
+    $<TARGET_FILE:flatflight_cli> "${MPIEXEC_EXECUTABLE}" "${FLATFLIGHT_MPI}"
+    ${PROJECT_BINARY_DIR}/basin_mpi_test)
+  set_tests_properties(basin_mpi PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()

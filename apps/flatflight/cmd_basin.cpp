@@ -1,4 +1,6 @@
 // flatflight basin: Monte Carlo estimate of a controller's basin of attraction about hover.
+// The geometric controller flies on the batched simulator; `mpirun -n K flatflight basin ...`
+// splits the trials across K ranks and writes the same files.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +15,7 @@
 #include "flatflight/error.hpp"
 #include "flatflight/io/atomic_file.hpp"
 #include "flatflight/model/presets.hpp"
+#include "flatflight/sim/batch_shard.hpp"
 #include "flatflight/sim/monte_carlo.hpp"
 
 namespace flatflight::cli {
@@ -124,8 +127,17 @@ int cmd_basin(const Arguments& argv) {
   } else {
     law = [&](const model::State& s, const control::Reference& r) { return hov.compute(s, r); };
   }
-  const auto initial = sim::sample_initial_conditions(o);
-  const auto outcomes = sim::run_trials(vehicle, law, initial, gains, o);
+  // Under mpirun each rank flies its share of the trials; rank 0 gathers and writes.
+  sim::ShardSession shard;
+  const auto [first, last] = shard.share(o.trials);
+  std::vector<sim::TrialInitial> initial;
+  initial.reserve(static_cast<std::size_t>(last - first));
+  for (long i = first; i < last; ++i) initial.push_back(sim::sample_initial_condition(o, i));
+  const auto outcomes = shard.gather(controller_name == "geometric"
+                                         ? sim::run_trials(vehicle, geo, initial, gains, o)
+                                         : sim::run_trials(vehicle, law, initial, gains, o),
+                                     o.trials);
+  if (shard.rank() != 0) return 0;
   const sim::BasinCounts n = sim::count(outcomes);
 
   std::ostringstream csv;

@@ -334,7 +334,7 @@ struct BatchSimulator::Impl {
   }
 
   void control(std::size_t begin, std::size_t end) {
-    detail::control_kernel(isa, lanes.data(), lean_blocks.data(), begin, end);
+    if (!detail::control_kernel(isa, lanes.data(), lean_blocks.data(), begin, end)) return;
     const double* flag = at(detail::kControlFlag);
     for (std::size_t i = begin; i < end; ++i) {
       if (flag[i] == 0.0) continue;
@@ -346,7 +346,10 @@ struct BatchSimulator::Impl {
   }
 
   void physics(std::size_t begin, std::size_t end) {
-    detail::physics_kernel(isa, lanes.data(), lean_blocks.data(), begin, end, options.physics_dt);
+    if (!detail::physics_kernel(isa, lanes.data(), lean_blocks.data(), begin, end,
+                                options.physics_dt)) {
+      return;
+    }
     const double* flag = at(detail::kPhysicsFlag);
     for (std::size_t i = begin; i < end; ++i) {
       if (flag[i] == 0.0) continue;

@@ -82,7 +82,9 @@ template <bool kLean>
 // The geometric controller and the mixer (GeometricController::evaluate, Vehicle::mix,
 // Vehicle::speeds_from_forces); kLean as for physics_lanes.
 template <bool kLean>
-[[gnu::always_inline]] inline void control_lanes(Lanes a, std::size_t begin, std::size_t end) {
+[[gnu::always_inline]] inline std::uint64_t control_lanes(Lanes a, std::size_t begin,
+                                                          std::size_t end) {
+  std::uint64_t flagged = 0;
   FLATFLIGHT_IVDEP
   for (std::size_t i = begin; i < end; ++i) {
     const auto at = [&](int f) -> double { return a[f][i]; };
@@ -219,7 +221,9 @@ template <bool kLean>
       // Vehicle::speeds_from_forces: rotors do not reverse.
       a[kRotorCommand + r][i] = std::sqrt(max_of(0.0, force) / at(kThrustCoefficient + r));
     }
-    a[kControlFlag][i] = free_fall | heading_singular | exceptional ? 1.0 : 0.0;
+    const bool flag = free_fall | heading_singular | exceptional;
+    a[kControlFlag][i] = flag ? 1.0 : 0.0;
+    flagged |= flag ? 1u : 0u;
 
     // The norms a divergence check compares, as Eigen's norm() gives them, and whether the
     // state is finite (x * 0 is 0 for every finite x and NaN otherwise).
@@ -236,6 +240,7 @@ template <bool kLean>
     a[kCheckBodyRate][i] = std::sqrt(dot3(w[0], w[1], w[2], w[0], w[1], w[2]));
     a[kCheckFinite][i] = nonfinite == 0.0 ? 1.0 : 0.0;
   }
+  return flagged;
 }
 
 // The state of one member as RK4 carries it: p (0..2), v (3..5), R row-major (6..14),
@@ -247,9 +252,10 @@ inline constexpr int kP = 0, kV = 3, kR = 6, kW = 15;
 // inertia and no drag; the single-vehicle path then adds exact zeros where this leaves
 // terms out, so both forms give the same bits.
 template <bool kLean>
-[[gnu::always_inline]] inline void physics_lanes(Lanes a, std::size_t begin, std::size_t end,
-                                                 double h) {
+[[gnu::always_inline]] inline std::uint64_t physics_lanes(Lanes a, std::size_t begin,
+                                                          std::size_t end, double h) {
   const double half_h = 0.5 * h, sixth_h = h / 6.0;
+  std::uint64_t flagged = 0;
   FLATFLIGHT_IVDEP
   for (std::size_t i = begin; i < end; ++i) {
     const auto at = [&](int f) -> double { return a[f][i]; };
@@ -387,7 +393,9 @@ template <bool kLean>
     FLATFLIGHT_UNROLL
     for (int r = 0; r < kRotors; ++r) a[kRotorSpeed + r][i] = w_full[r];
     a[kPhysicsFlag][i] = small_drift ? 0.0 : 1.0;
+    flagged |= small_drift ? 0u : 1u;
   }
+  return flagged;
 }
 
 #if defined(__x86_64__)
@@ -395,29 +403,29 @@ template <bool kLean>
 #define FLATFLIGHT_AVX512 gnu::target("avx512f,avx512dq,avx512vl,avx512bw,avx2,fma")
 #define FLATFLIGHT_AVX2 gnu::target("avx2,fma")
 template <bool kLean>
-[[FLATFLIGHT_AVX512]] void control_avx512(Lanes a, std::size_t begin, std::size_t end) {
-  control_lanes<kLean>(a, begin, end);
+[[FLATFLIGHT_AVX512]] std::uint64_t control_avx512(Lanes a, std::size_t begin, std::size_t end) {
+  return control_lanes<kLean>(a, begin, end);
 }
 template <bool kLean>
-[[FLATFLIGHT_AVX2]] void control_avx2(Lanes a, std::size_t begin, std::size_t end) {
-  control_lanes<kLean>(a, begin, end);
+[[FLATFLIGHT_AVX2]] std::uint64_t control_avx2(Lanes a, std::size_t begin, std::size_t end) {
+  return control_lanes<kLean>(a, begin, end);
 }
 template <bool kLean>
-[[FLATFLIGHT_AVX512]] void physics_avx512(Lanes a, std::size_t begin, std::size_t end, double h) {
-  physics_lanes<kLean>(a, begin, end, h);
+[[FLATFLIGHT_AVX512]] std::uint64_t physics_avx512(Lanes a, std::size_t begin, std::size_t end, double h) {
+  return physics_lanes<kLean>(a, begin, end, h);
 }
 template <bool kLean>
-[[FLATFLIGHT_AVX2]] void physics_avx2(Lanes a, std::size_t begin, std::size_t end, double h) {
-  physics_lanes<kLean>(a, begin, end, h);
+[[FLATFLIGHT_AVX2]] std::uint64_t physics_avx2(Lanes a, std::size_t begin, std::size_t end, double h) {
+  return physics_lanes<kLean>(a, begin, end, h);
 }
 #endif
 template <bool kLean>
-void control_portable(Lanes a, std::size_t begin, std::size_t end) {
-  control_lanes<kLean>(a, begin, end);
+std::uint64_t control_portable(Lanes a, std::size_t begin, std::size_t end) {
+  return control_lanes<kLean>(a, begin, end);
 }
 template <bool kLean>
-void physics_portable(Lanes a, std::size_t begin, std::size_t end, double h) {
-  physics_lanes<kLean>(a, begin, end, h);
+std::uint64_t physics_portable(Lanes a, std::size_t begin, std::size_t end, double h) {
+  return physics_lanes<kLean>(a, begin, end, h);
 }
 
 // Runs `run(lean, b, e)` over the stretches of [begin, end) whose blocks share a variant.
@@ -457,31 +465,42 @@ const char* isa_name(Isa isa) {
   return "portable";
 }
 
-void control_kernel(Isa isa, Lanes a, const std::uint8_t* lean_blocks, std::size_t begin,
+bool control_kernel(Isa isa, Lanes a, const std::uint8_t* lean_blocks, std::size_t begin,
                     std::size_t end) {
-  by_variant(lean_blocks, begin, end, [&](bool lean, std::size_t b, std::size_t e) {
-#if defined(FLATFLIGHT_BATCH_X86)
-    if (isa == Isa::kAvx512)
-      return lean ? control_avx512<true>(a, b, e) : control_avx512<false>(a, b, e);
-    if (isa == Isa::kAvx2) return lean ? control_avx2<true>(a, b, e) : control_avx2<false>(a, b, e);
-#endif
-    lean ? control_portable<true>(a, b, e) : control_portable<false>(a, b, e);
-  });
-}
-
-void physics_kernel(Isa isa, Lanes a, const std::uint8_t* lean_blocks, std::size_t begin,
-                    std::size_t end, double h) {
+  std::uint64_t flagged = 0;
   by_variant(lean_blocks, begin, end, [&](bool lean, std::size_t b, std::size_t e) {
 #if defined(FLATFLIGHT_BATCH_X86)
     if (isa == Isa::kAvx512) {
-      return lean ? physics_avx512<true>(a, b, e, h) : physics_avx512<false>(a, b, e, h);
+      flagged |= lean ? control_avx512<true>(a, b, e) : control_avx512<false>(a, b, e);
+      return;
     }
     if (isa == Isa::kAvx2) {
-      return lean ? physics_avx2<true>(a, b, e, h) : physics_avx2<false>(a, b, e, h);
+      flagged |= lean ? control_avx2<true>(a, b, e) : control_avx2<false>(a, b, e);
+      return;
     }
 #endif
-    lean ? physics_portable<true>(a, b, e, h) : physics_portable<false>(a, b, e, h);
+    flagged |= lean ? control_portable<true>(a, b, e) : control_portable<false>(a, b, e);
   });
+  return flagged != 0;
+}
+
+bool physics_kernel(Isa isa, Lanes a, const std::uint8_t* lean_blocks, std::size_t begin,
+                    std::size_t end, double h) {
+  std::uint64_t flagged = 0;
+  by_variant(lean_blocks, begin, end, [&](bool lean, std::size_t b, std::size_t e) {
+#if defined(FLATFLIGHT_BATCH_X86)
+    if (isa == Isa::kAvx512) {
+      flagged |= lean ? physics_avx512<true>(a, b, e, h) : physics_avx512<false>(a, b, e, h);
+      return;
+    }
+    if (isa == Isa::kAvx2) {
+      flagged |= lean ? physics_avx2<true>(a, b, e, h) : physics_avx2<false>(a, b, e, h);
+      return;
+    }
+#endif
+    flagged |= lean ? physics_portable<true>(a, b, e, h) : physics_portable<false>(a, b, e, h);
+  });
+  return flagged != 0;
 }
 
 }  // namespace flatflight::sim::detail

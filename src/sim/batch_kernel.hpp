@@ -89,10 +89,11 @@ const char* isa_name(Isa isa);
 
 // Members [begin, end), multiples of kLaneBlock. lean_blocks[b] != 0: every member of block
 // b (members kLaneBlock b ...) has a diagonal inertia and no drag, and the block runs the
-// loop that leaves those terms out (same bits). physics_dt: h.
-void control_kernel(Isa isa, Lanes lanes, const std::uint8_t* lean_blocks, std::size_t begin,
+// loop that leaves those terms out (same bits). physics_dt: h. Both return whether any
+// member's flag was set.
+bool control_kernel(Isa isa, Lanes lanes, const std::uint8_t* lean_blocks, std::size_t begin,
                     std::size_t end);
-void physics_kernel(Isa isa, Lanes lanes, const std::uint8_t* lean_blocks, std::size_t begin,
+bool physics_kernel(Isa isa, Lanes lanes, const std::uint8_t* lean_blocks, std::size_t begin,
                     std::size_t end, double physics_dt);
 
 }  // namespace flatflight::sim::detail
