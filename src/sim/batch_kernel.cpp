@@ -82,9 +82,10 @@ template <bool kLean>
 // The geometric controller and the mixer (GeometricController::evaluate, Vehicle::mix,
 // Vehicle::speeds_from_forces); kLean as for physics_lanes.
 template <bool kLean>
-[[gnu::always_inline]] inline std::uint64_t control_lanes(Lanes a, std::size_t begin,
-                                                          std::size_t end) {
+[[gnu::always_inline]] inline std::uint64_t control_lanes(double* const* __restrict a,
+                                                          std::size_t begin, std::size_t end) {
   std::uint64_t flagged = 0;
+  double* const control_flag = a[kControlFlag];
   FLATFLIGHT_IVDEP
   for (std::size_t i = begin; i < end; ++i) {
     const auto at = [&](int f) -> double { return a[f][i]; };
@@ -222,7 +223,7 @@ template <bool kLean>
       a[kRotorCommand + r][i] = std::sqrt(max_of(0.0, force) / at(kThrustCoefficient + r));
     }
     const bool flag = free_fall | heading_singular | exceptional;
-    a[kControlFlag][i] = flag ? 1.0 : 0.0;
+    control_flag[i] = flag ? 1.0 : 0.0;
     flagged |= flag ? 1u : 0u;
 
     // The norms a divergence check compares, as Eigen's norm() gives them, and whether the
@@ -252,8 +253,9 @@ inline constexpr int kP = 0, kV = 3, kR = 6, kW = 15;
 // inertia and no drag; the single-vehicle path then adds exact zeros where this leaves
 // terms out, so both forms give the same bits.
 template <bool kLean>
-[[gnu::always_inline]] inline std::uint64_t physics_lanes(Lanes a, std::size_t begin,
-                                                          std::size_t end, double h) {
+[[gnu::always_inline]] inline std::uint64_t physics_lanes(double* const* __restrict a,
+                                                          std::size_t begin, std::size_t end,
+                                                          double h) {
   const double half_h = 0.5 * h, sixth_h = h / 6.0;
   std::uint64_t flagged = 0;
   FLATFLIGHT_IVDEP
@@ -411,11 +413,13 @@ template <bool kLean>
   return control_lanes<kLean>(a, begin, end);
 }
 template <bool kLean>
-[[FLATFLIGHT_AVX512]] std::uint64_t physics_avx512(Lanes a, std::size_t begin, std::size_t end, double h) {
+[[FLATFLIGHT_AVX512]] std::uint64_t physics_avx512(Lanes a, std::size_t begin, std::size_t end,
+                                                   double h) {
   return physics_lanes<kLean>(a, begin, end, h);
 }
 template <bool kLean>
-[[FLATFLIGHT_AVX2]] std::uint64_t physics_avx2(Lanes a, std::size_t begin, std::size_t end, double h) {
+[[FLATFLIGHT_AVX2]] std::uint64_t physics_avx2(Lanes a, std::size_t begin, std::size_t end,
+                                               double h) {
   return physics_lanes<kLean>(a, begin, end, h);
 }
 #endif
