@@ -41,3 +41,11 @@ if(TARGET flatflight_cli)
     ${PROJECT_BINARY_DIR}/basin_mpi_test)
   set_tests_properties(basin_mpi PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
+
+# The batch kernels' generated code is vectorised (optimised x86-64 builds only).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_OBJDUMP AND
+   CMAKE_BUILD_TYPE MATCHES "Release|RelWithDebInfo" AND NOT FLATFLIGHT_SANITIZE AND
+   NOT FLATFLIGHT_FUZZ)
+  add_test(NAME batch_vectorised COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/batch_vectorised.sh
+    ${CMAKE_OBJDUMP} $<TARGET_FILE:flatflight>)
+endif()
