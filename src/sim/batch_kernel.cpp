@@ -359,7 +359,10 @@ template <bool kLean>
     derivative(x, wrench[1], k);  // k3
     advance(k, h);
     FLATFLIGHT_UNROLL
-    for (int j = 0; j < kStateSize; ++j) sum[j] = k1[j] + 2.0 * (sum[j] + k[j]);
+    for (int j = 0; j < kStateSize; ++j) {
+      const double k2_plus_k3 = sum[j] + k[j];
+      sum[j] = k1[j] + (k2_plus_k3 + k2_plus_k3);  // 2 (k2 + k3), exactly
+    }
     derivative(x, wrench[2], k);  // k4
     FLATFLIGHT_UNROLL
     for (int j = 0; j < kStateSize; ++j) x[j] = x0[j] + sixth_h * (sum[j] + k[j]);
