@@ -4,6 +4,10 @@
 // the same run. Members are hummingbirds recovering from random attitudes and body rates.
 #include <benchmark/benchmark.h>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include <random>
 
 #include "flatflight/control/geometric.hpp"
@@ -151,5 +155,93 @@ BENCHMARK(BM_MonteCarloBatched)
     ->Arg(0)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// What bounds the kernels: this processor's throughput for independent 8-wide multiplies,
+// adds, divides and square roots, and the latency of a dependent multiply, on the AVX-512
+// clone's instructions (docs/performance.md). range(0): 0 mul, 1 add, 2 div, 3 sqrt, 4 a
+// dependent chain of multiplies. Reports ns per vector instruction.
+#if defined(__x86_64__)
+[[gnu::target("avx512f"), gnu::noinline]] double vector_ops(int op, long n) {
+  // Loads and stores only: GCC 12 warns about the undefined vector inside _mm512_set1_pd.
+  double init[8][8], divisor[8];
+  for (int i = 0; i < 8; ++i) {
+    divisor[i] = 1.0 + 1e-9 * i;
+    for (int l = 0; l < 8; ++l) init[i][l] = 1.0 + 0.01 * (i + l);
+  }
+  __m512d a[8];
+  for (int i = 0; i < 8; ++i) a[i] = _mm512_loadu_pd(init[i]);
+  const __m512d d = _mm512_loadu_pd(divisor);
+  for (long k = 0; k < n; ++k) {
+    switch (op) {
+      case 0:
+        for (auto& x : a) x = _mm512_mul_pd(x, d);
+        break;
+      case 1:
+        for (auto& x : a) x = _mm512_add_pd(x, d);
+        break;
+      case 2:
+        for (auto& x : a) x = _mm512_div_pd(x, d);
+        break;
+      case 3:
+        for (auto& x : a) x = _mm512_mask_sqrt_pd(x, 0xff, x);  // (_mm512_sqrt_pd: GCC 12 warns)
+        break;
+      default:
+        for (int j = 0; j < 8; ++j) a[0] = _mm512_mul_pd(a[0], d);
+        break;
+    }
+  }
+  asm volatile("" ::: "memory");  // not a pure function: every call runs
+  double sum = 0.0;
+  for (int i = 0; i < 8; ++i) {
+    _mm512_storeu_pd(init[i], a[i]);
+    sum += init[i][0];
+  }
+  return sum;
+}
+#endif
+
+void BM_MachineVectorThroughput(benchmark::State& st) {
+#if defined(__x86_64__)
+  if (sim::detected_simd_level() != sim::SimdLevel::kAvx512) {
+    st.SkipWithError("no AVX-512");
+    return;
+  }
+  const int op = static_cast<int>(st.range(0));
+  constexpr long kRounds = 1 << 16;
+  for (auto _ : st) benchmark::DoNotOptimize(vector_ops(op, kRounds));
+  st.counters["ns_per_instruction"] =
+      benchmark::Counter(static_cast<double>(st.iterations()) * kRounds * 8 * 1e-9,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  const char* names[] = {"vmulpd", "vaddpd", "vdivpd", "vsqrtpd", "vmulpd latency"};
+  st.SetLabel(names[op]);
+#else
+  st.SkipWithError("x86-64 only");
+#endif
+}
+BENCHMARK(BM_MachineVectorThroughput)->ArgName("op")->DenseRange(0, 4);
+
+// Streaming read bandwidth for an array of range(0) KiB (in the caches, or from memory).
+void BM_MachineReadBandwidth(benchmark::State& st) {
+  const auto n = static_cast<std::size_t>(st.range(0)) * 1024 / sizeof(double);
+  std::vector<double> a(n, 1.0);
+  for (auto _ : st) {
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0, s4 = 0, s5 = 0, s6 = 0, s7 = 0;
+    for (std::size_t i = 0; i + 8 <= n; i += 8) {
+      s0 += a[i];
+      s1 += a[i + 1];
+      s2 += a[i + 2];
+      s3 += a[i + 3];
+      s4 += a[i + 4];
+      s5 += a[i + 5];
+      s6 += a[i + 6];
+      s7 += a[i + 7];
+    }
+    benchmark::DoNotOptimize(s0 + s1 + s2 + s3 + s4 + s5 + s6 + s7);
+  }
+  st.counters["bytes_per_second"] = benchmark::Counter(
+      static_cast<double>(st.iterations()) * static_cast<double>(n * sizeof(double)),
+      benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MachineReadBandwidth)->ArgName("KiB")->Arg(32)->Arg(512)->Arg(262144);
 
 }  // namespace

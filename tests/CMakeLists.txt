@@ -42,8 +42,9 @@ if(TARGET flatflight_cli)
   set_tests_properties(basin_mpi PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
 
-# The batch kernels' generated code is vectorised (optimised x86-64 builds only).
+# The batch kernels' generated code is vectorised (optimised x86-64 GCC builds only).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_OBJDUMP AND
+   CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND
    CMAKE_BUILD_TYPE MATCHES "Release|RelWithDebInfo" AND NOT FLATFLIGHT_SANITIZE AND
    NOT FLATFLIGHT_FUZZ)
   add_test(NAME batch_vectorised COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sim/batch_vectorised.sh

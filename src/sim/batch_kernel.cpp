@@ -17,9 +17,11 @@
 
 namespace flatflight::sim::detail {
 
-#if defined(__clang__)
-#define FLATFLIGHT_IVDEP _Pragma("clang loop vectorize(assume_safety)")
-#elif defined(__GNUC__)
+// GCC vectorises the member loops (checked by tests/sim/batch_vectorised.sh); ivdep tells it
+// that members do not depend on each other. Clang 14 does not vectorise them (it cannot
+// prove the accesses through the array table independent, with or without its
+// assume_safety hint); it compiles them as scalar loops, which give the same bits.
+#if defined(__GNUC__) && !defined(__clang__)
 #define FLATFLIGHT_IVDEP _Pragma("GCC ivdep")
 #else
 #define FLATFLIGHT_IVDEP
@@ -54,6 +56,15 @@ namespace {
   return v < lo ? lo : (hi < v ? hi : v);
 }
 
+// Conditions combined without short-circuit evaluation: && and || are branches, which keep
+// the loops from being vectorised.
+[[gnu::always_inline]] inline bool either(bool a, bool b) {
+  return (static_cast<unsigned>(a) | static_cast<unsigned>(b)) != 0;
+}
+[[gnu::always_inline]] inline bool both(bool a, bool b) {
+  return (static_cast<unsigned>(a) & static_cast<unsigned>(b)) != 0;
+}
+
 // model::Vehicle::mix's largest_feasible_fraction: the largest s in [0, 1] with
 // lo <= base + s d <= hi.
 [[gnu::always_inline]] inline double feasible_fraction(const double* base, const double* d,
@@ -62,7 +73,7 @@ namespace {
   FLATFLIGHT_UNROLL
   for (int r = 0; r < kRotors; ++r) {
     const double q = (d[r] > 0.0 ? hi[r] - base[r] : lo[r] - base[r]) / d[r];
-    s = (d[r] != 0.0) & (q < s) ? q : s;
+    s = both(d[r] != 0.0, q < s) ? q : s;
   }
   return max_of(0.0, s);
 }
@@ -113,7 +124,7 @@ template <bool kLean>
 
     // Desired attitude, regular case: b3 = t / |t|, b2 = b3 x c / |b3 x c|, b1 = b2 x b3.
     const double norm = std::sqrt(dot3(t[0], t[1], t[2], t[0], t[1], t[2]));
-    const bool free_fall = !(norm >= at(kFreeFallThrust)) | (norm == 0.0);
+    const bool free_fall = either(!(norm >= at(kFreeFallThrust)), norm == 0.0);
     const double b3[3] = {t[0] / norm, t[1] / norm, t[2] / norm};
     const double cy = at(kRefCosYaw), sy = at(kRefSinYaw);
     const double bc[3] = {b3[1] * 0.0 - b3[2] * sy, b3[2] * cy - b3[0] * 0.0,
@@ -194,14 +205,15 @@ template <bool kLean>
 
     // The saturating mixer (model::Vehicle::mix) for a finite request within its reach.
     const double reach = at(kMixerReach);
-    const bool exceptional = !(std::abs(u1) <= reach) | !(std::abs(u2[0]) <= 0.5 * reach) |
-                             !(std::abs(u2[1]) <= 0.5 * reach) | !(std::abs(u2[2]) <= reach);
+    const bool exceptional =
+        either(either(!(std::abs(u1) <= reach), !(std::abs(u2[0]) <= 0.5 * reach)),
+               either(!(std::abs(u2[1]) <= 0.5 * reach), !(std::abs(u2[2]) <= reach)));
     double f[kRotors];
     bool inside = true;
     FLATFLIGHT_UNROLL
     for (int r = 0; r < kRotors; ++r) {
       f[r] = P[r][0] * u1 + P[r][1] * u2[0] + P[r][2] * u2[1] + P[r][3] * u2[2];
-      inside = inside & (f[r] - f_lo[r] >= 0.0) & (f_hi[r] - f[r] >= 0.0);
+      inside = both(inside, both(f[r] - f_lo[r] >= 0.0, f_hi[r] - f[r] >= 0.0));
     }
     const double thrust = clamp_to(u1, at(kThrustLow), at(kThrustHigh));
     double F[kRotors], roll_pitch[kRotors], yaw[kRotors];
@@ -222,7 +234,7 @@ template <bool kLean>
       // Vehicle::speeds_from_forces: rotors do not reverse.
       a[kRotorCommand + r][i] = std::sqrt(max_of(0.0, force) / at(kThrustCoefficient + r));
     }
-    const bool flag = free_fall | heading_singular | exceptional;
+    const bool flag = either(either(free_fall, heading_singular), exceptional);
     control_flag[i] = flag ? 1.0 : 0.0;
     flagged |= flag ? 1u : 0u;
 
