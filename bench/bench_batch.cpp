@@ -45,13 +45,12 @@ void report(benchmark::State& st, std::size_t members, int substeps) {
 }
 
 // range(0): members; range(1): physics steps per control step (1: the controller at every
-// physics step; 4: 500 Hz control over 2 kHz physics, the Monte Carlo study's setting);
-// range(2): threads (0: all cores).
+// physics step; 4: 500 Hz control over 2 kHz physics, the Monte Carlo study's setting).
+// One thread; the figures are per CPU second of that thread.
 void BM_BatchStep(benchmark::State& st) {
   const auto members = static_cast<std::size_t>(st.range(0));
   sim::BatchOptions o;
   o.substeps = static_cast<int>(st.range(1));
-  o.threads = static_cast<int>(st.range(2));
   sim::BatchSimulator b = tumbling_batch(members, o);
   for (auto _ : st) {
     b.step();
@@ -61,13 +60,33 @@ void BM_BatchStep(benchmark::State& st) {
   st.SetLabel(sim::simd_level_name(b.simd_level()));
 }
 BENCHMARK(BM_BatchStep)
-    ->ArgNames({"members", "substeps", "threads"})
-    ->Args({256, 1, 1})
-    ->Args({256, 4, 1})
-    ->Args({4096, 1, 1})
-    ->Args({4096, 1, 0})
-    ->Args({4096, 4, 0})
-    ->Args({65536, 1, 0})
+    ->ArgNames({"members", "substeps"})
+    ->Args({64, 4})
+    ->Args({64, 1})
+    ->Args({256, 4})
+    ->Args({256, 1})
+    ->Args({4096, 4})
+    ->Args({65536, 4});
+
+// The same on every core (the batch's own threads), per second of wall-clock time.
+void BM_BatchStepAllCores(benchmark::State& st) {
+  const auto members = static_cast<std::size_t>(st.range(0));
+  sim::BatchOptions o;
+  o.substeps = static_cast<int>(st.range(1));
+  o.threads = 0;
+  sim::BatchSimulator b = tumbling_batch(members, o);
+  for (auto _ : st) {
+    b.step();
+    benchmark::DoNotOptimize(b.position(0));
+  }
+  report(st, members, o.substeps);
+  st.SetLabel(sim::simd_level_name(b.simd_level()));
+}
+BENCHMARK(BM_BatchStepAllCores)
+    ->ArgNames({"members", "substeps"})
+    ->Args({4096, 4})
+    ->Args({4096, 1})
+    ->Args({65536, 4})
     ->UseRealTime();
 
 // The same at 512 members (every array exactly 4 KiB long) with the arrays staggered (1) or
@@ -132,7 +151,8 @@ BENCHMARK(BM_SingleVehicleStep)->ArgName("substeps")->Arg(1)->Arg(4);
 
 // The Monte Carlo basin study on the batch (today's settings: 5 s at 500 Hz control and
 // 2 kHz physics, 10,000 vehicle-steps a trial; hummingbird with saturation and motor lag),
-// as BM_MonteCarloTrials flies it one vehicle at a time. range(0): threads (0: all cores).
+// as BM_MonteCarloTrials flies it one vehicle at a time. range(0) = 1: one thread, per CPU
+// second; 0: every core, per wall-clock second.
 void BM_MonteCarloBatched(benchmark::State& st) {
   const model::Vehicle v = model::preset("hummingbird");
   const control::GeometricController ctl(v);
@@ -149,9 +169,10 @@ void BM_MonteCarloBatched(benchmark::State& st) {
   st.counters["vehicle_steps_per_second"] =
       benchmark::Counter(trials * 10000.0, benchmark::Counter::kIsRate);
 }
+BENCHMARK(BM_MonteCarloBatched)->ArgName("threads")->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MonteCarloBatched)
+    ->Name("BM_MonteCarloBatchedAllCores")
     ->ArgName("threads")
-    ->Arg(1)
     ->Arg(0)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
