@@ -55,11 +55,14 @@ target_link_libraries(flatflight PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_options(flatflight PRIVATE ${FLATFLIGHT_WARNINGS})
 set_target_properties(flatflight PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME flatflight)
-# The batched kernels (src/sim/batch_kernel.cpp): sqrt without errno, or GCC does not
-# vectorise their loops; no floating-point contraction, so that every instruction set the
-# kernels are dispatched to gives the same bits.
+# The batched kernels (src/sim/batch_kernel.cpp): sqrt without errno and arithmetic that
+# may be evaluated speculatively (no trapping), or GCC does not vectorise their loops; no
+# floating-point contraction, so that every instruction set the kernels are dispatched to
+# gives the same bits; with GCC, scheduling before register allocation, which spills less
+# (docs/performance.md).
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/sim/batch_kernel.cpp PROPERTIES
-  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off")
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off;\
+$<$<CXX_COMPILER_ID:GNU>:-fschedule-insns>;$<$<CXX_COMPILER_ID:GNU>:-fsched-pressure>")
 
 # Optional MPI component: sim::ShardSession splits a Monte Carlo study across ranks
 # (mpirun -n K flatflight basin ...). On when MPI is found; the build works without it.

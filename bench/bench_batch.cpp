@@ -178,13 +178,17 @@ BENCHMARK(BM_MonteCarloBatched)
     ->UseRealTime();
 
 // What bounds the kernels: this processor's throughput for independent 8-wide multiplies,
-// adds, divides and square roots, and the latency of a dependent multiply, on the AVX-512
-// clone's instructions (docs/performance.md). range(0): 0 mul, 1 add, 2 div, 3 sqrt, 4 a
-// dependent chain of multiplies. Reports ns per vector instruction.
+// adds, divides and square roots, the latency of a dependent multiply, and 64-byte loads
+// and stores in the first-level cache, on the AVX-512 clone's instructions
+// (docs/performance.md). range(0): 0 mul, 1 add, 2 div, 3 sqrt, 4 a dependent chain of
+// multiplies, 5 loads, 6 stores.
+// Reports ns per vector instruction.
 #if defined(__x86_64__)
-[[gnu::target("avx512f"), gnu::noinline]] double vector_ops(int op, long n) {
+template <int kOp>
+[[gnu::target("avx512f"), gnu::noinline]] double vector_ops(long n) {
   // Loads and stores only: GCC 12 warns about the undefined vector inside _mm512_set1_pd.
-  double init[8][8], divisor[8];
+  alignas(64) static thread_local double init[8][8];
+  double divisor[8];
   for (int i = 0; i < 8; ++i) {
     divisor[i] = 1.0 + 1e-9 * i;
     for (int l = 0; l < 8; ++l) init[i][l] = 1.0 + 0.01 * (i + l);
@@ -193,22 +197,32 @@ BENCHMARK(BM_MonteCarloBatched)
   for (int i = 0; i < 8; ++i) a[i] = _mm512_loadu_pd(init[i]);
   const __m512d d = _mm512_loadu_pd(divisor);
   for (long k = 0; k < n; ++k) {
-    switch (op) {
-      case 0:
-        for (auto& x : a) x = _mm512_mul_pd(x, d);
-        break;
-      case 1:
-        for (auto& x : a) x = _mm512_add_pd(x, d);
-        break;
-      case 2:
-        for (auto& x : a) x = _mm512_div_pd(x, d);
-        break;
-      case 3:
-        for (auto& x : a) x = _mm512_mask_sqrt_pd(x, 0xff, x);  // (_mm512_sqrt_pd: GCC 12 warns)
-        break;
-      default:
-        for (int j = 0; j < 8; ++j) a[0] = _mm512_mul_pd(a[0], d);
-        break;
+    if constexpr (kOp == 0) {
+      for (auto& x : a) x = _mm512_mul_pd(x, d);
+    } else if constexpr (kOp == 1) {
+      for (auto& x : a) x = _mm512_add_pd(x, d);
+    } else if constexpr (kOp == 2) {
+      for (auto& x : a) x = _mm512_div_pd(x, d);
+    } else if constexpr (kOp == 3) {
+      for (auto& x : a) x = _mm512_mask_sqrt_pd(x, 0xff, x);  // (_mm512_sqrt_pd: GCC 12 warns)
+    } else if constexpr (kOp == 4) {
+      for (int j = 0; j < 8; ++j) a[0] = _mm512_mul_pd(a[0], d);
+    } else if constexpr (kOp == 5) {  // 64-byte loads from the first-level cache
+      asm volatile(
+          "vmovapd (%0), %%zmm16\n vmovapd 64(%0), %%zmm17\n vmovapd 128(%0), %%zmm18\n"
+          "vmovapd 192(%0), %%zmm19\n vmovapd 256(%0), %%zmm20\n vmovapd 320(%0), %%zmm21\n"
+          "vmovapd 384(%0), %%zmm22\n vmovapd 448(%0), %%zmm23\n"
+          :
+          : "r"(init)
+          : "xmm16", "xmm17", "xmm18", "xmm19", "xmm20", "xmm21", "xmm22", "xmm23", "memory");
+    } else {  // 64-byte stores to the first-level cache
+      asm volatile(
+          "vmovapd %%zmm16, (%0)\n vmovapd %%zmm17, 64(%0)\n vmovapd %%zmm18, 128(%0)\n"
+          "vmovapd %%zmm19, 192(%0)\n vmovapd %%zmm20, 256(%0)\n vmovapd %%zmm21, 320(%0)\n"
+          "vmovapd %%zmm22, 384(%0)\n vmovapd %%zmm23, 448(%0)\n"
+          :
+          : "r"(init)
+          : "memory");
     }
   }
   asm volatile("" ::: "memory");  // not a pure function: every call runs
@@ -229,17 +243,20 @@ void BM_MachineVectorThroughput(benchmark::State& st) {
   }
   const int op = static_cast<int>(st.range(0));
   constexpr long kRounds = 1 << 16;
-  for (auto _ : st) benchmark::DoNotOptimize(vector_ops(op, kRounds));
+  double (*const run[])(long) = {vector_ops<0>, vector_ops<1>, vector_ops<2>, vector_ops<3>,
+                                 vector_ops<4>, vector_ops<5>, vector_ops<6>};
+  for (auto _ : st) benchmark::DoNotOptimize(run[op](kRounds));
   st.counters["ns_per_instruction"] =
       benchmark::Counter(static_cast<double>(st.iterations()) * kRounds * 8 * 1e-9,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  const char* names[] = {"vmulpd", "vaddpd", "vdivpd", "vsqrtpd", "vmulpd latency"};
+  const char* names[] = {"vmulpd", "vaddpd", "vdivpd", "vsqrtpd", "vmulpd latency", "load",
+                         "store"};
   st.SetLabel(names[op]);
 #else
   st.SkipWithError("x86-64 only");
 #endif
 }
-BENCHMARK(BM_MachineVectorThroughput)->ArgName("op")->DenseRange(0, 4);
+BENCHMARK(BM_MachineVectorThroughput)->ArgName("op")->DenseRange(0, 6);
 
 // Streaming read bandwidth for an array of range(0) KiB (in the caches, or from memory).
 void BM_MachineReadBandwidth(benchmark::State& st) {
