@@ -45,12 +45,14 @@ void report(benchmark::State& st, std::size_t members, int substeps) {
 }
 
 // range(0): members; range(1): physics steps per control step (1: the controller at every
-// physics step; 4: 500 Hz control over 2 kHz physics, the Monte Carlo study's setting).
-// One thread; the figures are per CPU second of that thread.
+// physics step; 4: 500 Hz control over 2 kHz physics, the Monte Carlo study's setting);
+// range(2): threads (0: every core). One thread: per CPU second of that thread; every core
+// (BM_BatchStepAllCores): per second of wall-clock time.
 void BM_BatchStep(benchmark::State& st) {
   const auto members = static_cast<std::size_t>(st.range(0));
   sim::BatchOptions o;
   o.substeps = static_cast<int>(st.range(1));
+  o.threads = static_cast<int>(st.range(2));
   sim::BatchSimulator b = tumbling_batch(members, o);
   for (auto _ : st) {
     b.step();
@@ -60,33 +62,19 @@ void BM_BatchStep(benchmark::State& st) {
   st.SetLabel(sim::simd_level_name(b.simd_level()));
 }
 BENCHMARK(BM_BatchStep)
-    ->ArgNames({"members", "substeps"})
-    ->Args({64, 4})
-    ->Args({64, 1})
-    ->Args({256, 4})
-    ->Args({256, 1})
-    ->Args({4096, 4})
-    ->Args({65536, 4});
-
-// The same on every core (the batch's own threads), per second of wall-clock time.
-void BM_BatchStepAllCores(benchmark::State& st) {
-  const auto members = static_cast<std::size_t>(st.range(0));
-  sim::BatchOptions o;
-  o.substeps = static_cast<int>(st.range(1));
-  o.threads = 0;
-  sim::BatchSimulator b = tumbling_batch(members, o);
-  for (auto _ : st) {
-    b.step();
-    benchmark::DoNotOptimize(b.position(0));
-  }
-  report(st, members, o.substeps);
-  st.SetLabel(sim::simd_level_name(b.simd_level()));
-}
-BENCHMARK(BM_BatchStepAllCores)
-    ->ArgNames({"members", "substeps"})
-    ->Args({4096, 4})
-    ->Args({4096, 1})
-    ->Args({65536, 4})
+    ->ArgNames({"members", "substeps", "threads"})
+    ->Args({64, 4, 1})
+    ->Args({64, 1, 1})
+    ->Args({256, 4, 1})
+    ->Args({256, 1, 1})
+    ->Args({4096, 4, 1})
+    ->Args({65536, 4, 1});
+BENCHMARK(BM_BatchStep)
+    ->Name("BM_BatchStepAllCores")
+    ->ArgNames({"members", "substeps", "threads"})
+    ->Args({4096, 4, 0})
+    ->Args({4096, 1, 0})
+    ->Args({65536, 4, 0})
     ->UseRealTime();
 
 // The same at 512 members (every array exactly 4 KiB long) with the arrays staggered (1) or
@@ -249,8 +237,8 @@ void BM_MachineVectorThroughput(benchmark::State& st) {
   st.counters["ns_per_instruction"] =
       benchmark::Counter(static_cast<double>(st.iterations()) * kRounds * 8 * 1e-9,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  const char* names[] = {"vmulpd", "vaddpd", "vdivpd", "vsqrtpd", "vmulpd latency", "load",
-                         "store"};
+  const char* names[] = {"vmulpd",         "vaddpd", "vdivpd", "vsqrtpd",
+                         "vmulpd latency", "load",   "store"};
   st.SetLabel(names[op]);
 #else
   st.SkipWithError("x86-64 only");

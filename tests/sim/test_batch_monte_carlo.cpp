@@ -14,6 +14,11 @@
 namespace flatflight::sim {
 namespace {
 
+// The single-vehicle study's controller: the geometric one behind the type-erased law.
+BasinController law_of(const control::GeometricController& geo) {
+  return [&geo](const model::State& s, const control::Reference& r) { return geo.compute(s, r); };
+}
+
 void expect_same_outcome(const TrialOutcome& a, const TrialOutcome& b, std::size_t i) {
   EXPECT_EQ(a.converged, b.converged) << "trial " << i;
   EXPECT_EQ(a.diverged, b.diverged) << "trial " << i;
@@ -31,9 +36,7 @@ void expect_same_outcome(const TrialOutcome& a, const TrialOutcome& b, std::size
 TEST(BatchMonteCarlo, SameOutcomesAsTheSingleVehicleStudy) {
   const model::Vehicle v = model::preset("hummingbird");
   const control::GeometricController geo(v);
-  const BasinController law = [&](const model::State& s, const control::Reference& r) {
-    return geo.compute(s, r);
-  };
+  const BasinController law = law_of(geo);
   MonteCarloOptions o;
   o.trials = 150;  // two full blocks and a partial one
   o.duration = 3.0;
@@ -61,9 +64,7 @@ TEST(BatchMonteCarlo, DivergenceIsDetectedAsInTheSingleVehicleStudy) {
   model::VehicleParams p = model::preset_params("crazyflie");
   const model::Vehicle v(p);
   const control::GeometricController geo(v);
-  const BasinController law = [&](const model::State& s, const control::Reference& r) {
-    return geo.compute(s, r);
-  };
+  const BasinController law = law_of(geo);
   MonteCarloOptions o;
   o.trials = 40;
   o.duration = 1.0;
@@ -89,14 +90,19 @@ TEST(BatchMonteCarlo, BitIdenticalForAnyThreadCount) {
   o.duration = 1.0;
   o.criterion.window = 0.2;
   const auto init = sample_initial_conditions(o);
-  o.threads = 1;
-  const auto one = run_trials(v, geo, init, control::GeometricGains{}, o);
-  o.threads = 3;
-  const auto three = run_trials(v, geo, init, control::GeometricGains{}, o);
-  for (std::size_t i = 0; i < one.size(); ++i) {
-    EXPECT_EQ(one[i].converged, three[i].converged);
-    EXPECT_EQ(one[i].final_attitude_error, three[i].final_attitude_error);
-    EXPECT_EQ(one[i].final_position_error, three[i].final_position_error);
+  const auto with_threads = [&](int threads) {
+    MonteCarloOptions t = o;
+    t.threads = threads;
+    return run_trials(v, geo, init, control::GeometricGains{}, t);
+  };
+  const auto one = with_threads(1);
+  for (const int threads : {2, 3}) {
+    const auto other = with_threads(threads);
+    for (std::size_t i = 0; i < one.size(); ++i) {
+      ASSERT_EQ(other[i].converged, one[i].converged) << threads << " threads, trial " << i;
+      ASSERT_EQ(other[i].final_attitude_error, one[i].final_attitude_error);  // bitwise
+      ASSERT_EQ(other[i].final_position_error, one[i].final_position_error);
+    }
   }
   // A shard of the study (trials 70..129) gives the same outcomes for its trials.
   const std::vector<TrialInitial> shard(init.begin() + 70, init.begin() + 130);
@@ -128,11 +134,8 @@ TEST(BatchMonteCarlo, SweepMatchesEachVehicleFlownAlone) {
   for (std::size_t j = 0; j < init.size(); ++j) {
     const BatchVehicle& b = vehicles[static_cast<std::size_t>(trial_vehicle[j])];
     const control::GeometricController geo(b.vehicle, b.gains, b.options);
-    const BasinController law = [&](const model::State& s, const control::Reference& r) {
-      return geo.compute(s, r);
-    };
     const TrialOutcome alone =
-        run_trial(b.vehicle, law, init[j], control::Reference::hover(), b.gains, o);
+        run_trial(b.vehicle, law_of(geo), init[j], control::Reference::hover(), b.gains, o);
     expect_same_outcome(sweep[j], alone, j);
   }
   EXPECT_THROW(run_trials(vehicles, std::vector<int>(init.size(), 5), init, o), InputError);
