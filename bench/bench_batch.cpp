@@ -169,7 +169,7 @@ BENCHMARK(BM_MonteCarloBatched)
 // adds, divides and square roots, the latency of a dependent multiply, and 64-byte loads
 // and stores in the first-level cache, on the AVX-512 clone's instructions
 // (docs/performance.md). range(0): 0 mul, 1 add, 2 div, 3 sqrt, 4 a dependent chain of
-// multiplies, 5 loads, 6 stores.
+// multiplies, 5 loads, 6 stores, 7 a chain of divides, 8 a chain of square roots.
 // Reports ns per vector instruction.
 #if defined(__x86_64__)
 template <int kOp>
@@ -195,6 +195,10 @@ template <int kOp>
       for (auto& x : a) x = _mm512_mask_sqrt_pd(x, 0xff, x);  // (_mm512_sqrt_pd: GCC 12 warns)
     } else if constexpr (kOp == 4) {
       for (int j = 0; j < 8; ++j) a[0] = _mm512_mul_pd(a[0], d);
+    } else if constexpr (kOp == 7) {
+      for (int j = 0; j < 8; ++j) a[0] = _mm512_div_pd(a[0], d);
+    } else if constexpr (kOp == 8) {
+      for (int j = 0; j < 8; ++j) a[0] = _mm512_mask_sqrt_pd(a[0], 0xff, a[0]);
     } else if constexpr (kOp == 5) {  // 64-byte loads from the first-level cache
       asm volatile(
           "vmovapd (%0), %%zmm16\n vmovapd 64(%0), %%zmm17\n vmovapd 128(%0), %%zmm18\n"
@@ -231,20 +235,21 @@ void BM_MachineVectorThroughput(benchmark::State& st) {
   }
   const int op = static_cast<int>(st.range(0));
   constexpr long kRounds = 1 << 16;
-  double (*const run[])(long) = {vector_ops<0>, vector_ops<1>, vector_ops<2>, vector_ops<3>,
-                                 vector_ops<4>, vector_ops<5>, vector_ops<6>};
+  double (*const run[])(long) = {vector_ops<0>, vector_ops<1>, vector_ops<2>,
+                                 vector_ops<3>, vector_ops<4>, vector_ops<5>,
+                                 vector_ops<6>, vector_ops<7>, vector_ops<8>};
   for (auto _ : st) benchmark::DoNotOptimize(run[op](kRounds));
   st.counters["ns_per_instruction"] =
       benchmark::Counter(static_cast<double>(st.iterations()) * kRounds * 8 * 1e-9,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  const char* names[] = {"vmulpd",         "vaddpd", "vdivpd", "vsqrtpd",
-                         "vmulpd latency", "load",   "store"};
+  const char* names[] = {"vmulpd", "vaddpd", "vdivpd",         "vsqrtpd",        "vmulpd latency",
+                         "load",   "store",  "vdivpd latency", "vsqrtpd latency"};
   st.SetLabel(names[op]);
 #else
   st.SkipWithError("x86-64 only");
 #endif
 }
-BENCHMARK(BM_MachineVectorThroughput)->ArgName("op")->DenseRange(0, 6);
+BENCHMARK(BM_MachineVectorThroughput)->ArgName("op")->DenseRange(0, 8);
 
 // Streaming read bandwidth for an array of range(0) KiB (in the caches, or from memory).
 void BM_MachineReadBandwidth(benchmark::State& st) {
