@@ -77,6 +77,22 @@ BENCHMARK(BM_BatchStep)
     ->Args({65536, 4, 0})
     ->UseRealTime();
 
+// 65536 members flown 16 control steps per call: each 256-member block flies all 16 while
+// its arrays are in the core's caches (BM_BatchStep/65536 streams them from memory).
+void BM_BatchStepCacheBlocked(benchmark::State& st) {
+  constexpr std::size_t kMembers = 65536;
+  constexpr long kSteps = 16;
+  sim::BatchOptions o;
+  o.substeps = 4;
+  sim::BatchSimulator b = tumbling_batch(kMembers, o);
+  for (auto _ : st) {
+    b.step(kSteps);
+    benchmark::DoNotOptimize(b.position(0));
+  }
+  report(st, kMembers * kSteps, o.substeps);
+}
+BENCHMARK(BM_BatchStepCacheBlocked)->Unit(benchmark::kMillisecond);
+
 // The same at 512 members (every array exactly 4 KiB long) with the arrays staggered (1) or
 // whole 4 KiB pages apart (0).
 void BM_BatchArrayStagger(benchmark::State& st) {
@@ -158,6 +174,28 @@ void BM_MonteCarloBatched(benchmark::State& st) {
       benchmark::Counter(trials * 10000.0, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_MonteCarloBatched)->ArgName("threads")->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The same study one vehicle at a time (run_trials with a BasinController), one thread,
+// per CPU second: the side-by-side baseline for BM_MonteCarloBatched/threads:1.
+void BM_MonteCarloSingleVehicle(benchmark::State& st) {
+  const model::Vehicle v = model::preset("hummingbird");
+  const control::GeometricController ctl(v);
+  const sim::BasinController law = [&](const model::State& s, const control::Reference& r) {
+    return ctl.compute(s, r);
+  };
+  sim::MonteCarloOptions o;
+  o.trials = 128;
+  o.threads = 1;
+  const auto init = sim::sample_initial_conditions(o);
+  for (auto _ : st) {
+    auto out = sim::run_trials(v, law, init, control::GeometricGains{}, o);
+    benchmark::DoNotOptimize(out);
+  }
+  st.counters["trials_per_second"] =
+      benchmark::Counter(static_cast<double>(st.iterations()) * static_cast<double>(o.trials),
+                         benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_MonteCarloSingleVehicle)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MonteCarloBatched)
     ->Name("BM_MonteCarloBatchedAllCores")
     ->ArgName("threads")
