@@ -175,14 +175,12 @@ void BM_MonteCarloBatched(benchmark::State& st) {
 }
 BENCHMARK(BM_MonteCarloBatched)->ArgName("threads")->Arg(1)->Unit(benchmark::kMillisecond);
 
-// The same study one vehicle at a time (run_trials with a BasinController), one thread,
+// The same study one vehicle at a time (run_trials with a control::AnyController), one thread,
 // per CPU second: the side-by-side baseline for BM_MonteCarloBatched/threads:1.
 void BM_MonteCarloSingleVehicle(benchmark::State& st) {
   const model::Vehicle v = model::preset("hummingbird");
   const control::GeometricController ctl(v);
-  const sim::BasinController law = [&](const model::State& s, const control::Reference& r) {
-    return ctl.compute(s, r);
-  };
+  const control::AnyController law = ctl;
   sim::MonteCarloOptions o;
   o.trials = 128;
   o.threads = 1;

@@ -121,13 +121,8 @@ int cmd_basin(const Arguments& argv) {
   hover_gains.rate /= std::sqrt(scale);
   const control::GeometricController geo(vehicle, gains);
   const control::HoverController hov(vehicle, hover_gains);
-  sim::BasinController law;
-  if (controller_name == "geometric") {
-    law = [&](const model::State& s, const control::Reference& r) { return geo.compute(s, r); };
-  } else {
-    law = [&](const model::State& s, const control::Reference& r) { return hov.compute(s, r); };
-  }
-  // Under mpirun each rank flies its share of the trials; rank 0 gathers and writes.
+  // Under mpirun each rank flies its share of the trials; rank 0 gathers and writes. The
+  // geometric controller flies on the batched simulator.
   sim::ShardSession shard;
   const auto [first, last] = shard.share(o.trials);
   std::vector<sim::TrialInitial> initial;
@@ -135,7 +130,7 @@ int cmd_basin(const Arguments& argv) {
   for (long i = first; i < last; ++i) initial.push_back(sim::sample_initial_condition(o, i));
   const auto outcomes = shard.gather(controller_name == "geometric"
                                          ? sim::run_trials(vehicle, geo, initial, gains, o)
-                                         : sim::run_trials(vehicle, law, initial, gains, o),
+                                         : sim::run_trials(vehicle, hov, initial, gains, o),
                                      o.trials);
   if (shard.rank() != 0) return 0;
   const sim::BasinCounts n = sim::count(outcomes);

@@ -12,6 +12,7 @@
 
 #include "batch_kernel.hpp"
 #include "flatflight/error.hpp"
+#include "flatflight/flatness/attitude.hpp"
 #include "flatflight/math/so3.hpp"
 
 namespace flatflight::sim {
@@ -254,7 +255,9 @@ struct BatchSimulator::Impl {
     put(detail::kFeedForward, b.options.feed_forward ? 1.0 : 0.0);
     put(detail::kAttitudePriority, b.options.attitude_priority ? 1.0 : 0.0);
     put(detail::kMinThrust, b.options.min_thrust_ratio * v.mass() * v.gravity());
-    put(detail::kFreeFallThrust, control::kFreeFallThrust * v.mass() * v.gravity());
+    // As GeometricController::evaluate scales the thrust tolerance to its force.
+    put(detail::kThrustTolerance, b.options.singularity.thrust * v.mass());
+    put(detail::kHeadingTolerance, b.options.singularity.heading);
     // Vehicle::mix's bound on requests, and its pure-thrust range (step 1).
     put(detail::kMixerReach, 1e6 * (1.0 + v.force_max().sum()) *
                                  (1.0 + v.allocation().bottomRows<3>().cwiseAbs().maxCoeff()));
@@ -294,27 +297,29 @@ struct BatchSimulator::Impl {
 
   void write_reference(std::size_t i, const control::Reference& ref) {
     const BatchVehicle& b = vehicles[static_cast<std::size_t>(member_vehicle[i])];
-    // The feed-forward rates as GeometricController::evaluate chooses them.
+    const flatness::FlatOutput& f = ref.flat;
+    // The feed-forward rates GeometricController::evaluate takes: the reference's own, else
+    // (with feed-forward on and the reference moving) those of its flat outputs.
     Vector3d omega = Vector3d::Zero(), omega_dot = Vector3d::Zero();
-    if (ref.has_body_rates) {
-      omega = ref.omega_des;
-      omega_dot = ref.omega_dot_des;
-    } else if (b.options.feed_forward && (!ref.jerk.isZero(0.0) || !ref.snap.isZero(0.0) ||
-                                          ref.yaw_rate != 0.0 || ref.yaw_acceleration != 0.0)) {
-      const control::ReferenceAttitude ra = control::reference_attitude(ref, b.vehicle.gravity());
-      omega = ra.omega;
-      omega_dot = ra.omega_dot;
+    if (ref.has_body_rates ||
+        (b.options.feed_forward && (!f.jerk.isZero(0.0) || !f.snap.isZero(0.0) ||
+                                    f.yaw_rate != 0.0 || f.yaw_acceleration != 0.0))) {
+      const control::FeedForwardRates ff =
+          control::feed_forward_rates(ref, b.vehicle.gravity(), b.options.singularity);
+      omega = ff.omega;
+      omega_dot = ff.omega_dot;
     }
+    const flatness::Heading heading(f.yaw);
     for (int r = 0; r < 3; ++r) {
-      at(detail::kRefPosition + r)[i] = ref.position[r];
-      at(detail::kRefVelocity + r)[i] = ref.velocity[r];
-      at(detail::kRefAcceleration + r)[i] = ref.acceleration[r];
+      at(detail::kRefPosition + r)[i] = f.position[r];
+      at(detail::kRefVelocity + r)[i] = f.velocity[r];
+      at(detail::kRefAcceleration + r)[i] = f.acceleration[r];
       at(detail::kRefOmega + r)[i] = omega[r];
       at(detail::kRefOmegaDot + r)[i] = omega_dot[r];
     }
-    at(detail::kRefCosYaw)[i] = std::cos(ref.yaw);
-    at(detail::kRefSinYaw)[i] = std::sin(ref.yaw);
-    yaw[i] = ref.yaw;
+    at(detail::kRefCosYaw)[i] = heading.cos_yaw;
+    at(detail::kRefSinYaw)[i] = heading.sin_yaw;
+    yaw[i] = f.yaw;
   }
 
   // The reference as write_reference stored it, its feed-forward rates explicit: what the
@@ -322,13 +327,13 @@ struct BatchSimulator::Impl {
   control::Reference read_reference(std::size_t i) const {
     control::Reference ref;
     for (int r = 0; r < 3; ++r) {
-      ref.position[r] = at(detail::kRefPosition + r)[i];
-      ref.velocity[r] = at(detail::kRefVelocity + r)[i];
-      ref.acceleration[r] = at(detail::kRefAcceleration + r)[i];
+      ref.flat.position[r] = at(detail::kRefPosition + r)[i];
+      ref.flat.velocity[r] = at(detail::kRefVelocity + r)[i];
+      ref.flat.acceleration[r] = at(detail::kRefAcceleration + r)[i];
       ref.omega_des[r] = at(detail::kRefOmega + r)[i];
       ref.omega_dot_des[r] = at(detail::kRefOmegaDot + r)[i];
     }
-    ref.yaw = yaw[i];
+    ref.flat.yaw = yaw[i];
     ref.has_body_rates = true;
     return ref;
   }

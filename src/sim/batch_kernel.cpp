@@ -13,8 +13,6 @@
 #include <cstdint>
 #include <limits>
 
-#include "flatflight/control/geometric.hpp"
-
 namespace flatflight::sim::detail {
 
 // GCC vectorises the member loops (checked by tests/sim/batch_vectorised.sh); ivdep tells it
@@ -122,15 +120,17 @@ template <bool kLean>
     }
     double u1 = max_of(dot3(t[0], t[1], t[2], R[0][2], R[1][2], R[2][2]), at(kMinThrust));
 
-    // Desired attitude, regular case: b3 = t / |t|, b2 = b3 x c / |b3 x c|, b1 = b2 x b3.
+    // Desired attitude, regular case (flatness::body_frame_or_limit): b3 = t / |t|,
+    // b2 = b3 x c / |b3 x c|, b1 = b2 x b3; the singular cases are flagged.
     const double norm = std::sqrt(dot3(t[0], t[1], t[2], t[0], t[1], t[2]));
-    const bool free_fall = either(!(norm >= at(kFreeFallThrust)), norm == 0.0);
-    const double b3[3] = {t[0] / norm, t[1] / norm, t[2] / norm};
+    const bool free_fall = either(!(norm >= at(kThrustTolerance)), norm == 0.0);
+    const double inv_norm = 1.0 / norm;
+    const double b3[3] = {inv_norm * t[0], inv_norm * t[1], inv_norm * t[2]};
     const double cy = at(kRefCosYaw), sy = at(kRefSinYaw);
     const double bc[3] = {b3[1] * 0.0 - b3[2] * sy, b3[2] * cy - b3[0] * 0.0,
                           b3[0] * sy - b3[1] * cy};
     const double s = std::sqrt(dot3(bc[0], bc[1], bc[2], bc[0], bc[1], bc[2]));
-    const bool heading_singular = s < control::kHeadingSingular;
+    const bool heading_singular = either(!(s >= at(kHeadingTolerance)), s == 0.0);
     const double b2[3] = {bc[0] / s, bc[1] / s, bc[2] / s};
     const double b1[3] = {b2[1] * b3[2] - b2[2] * b3[1], b2[2] * b3[0] - b2[0] * b3[2],
                           b2[0] * b3[1] - b2[1] * b3[0]};

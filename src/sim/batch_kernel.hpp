@@ -65,7 +65,8 @@ enum Field : int {
   kFeedForward,                    // 1 or 0
   kAttitudePriority,               // 1 or 0
   kMinThrust,                      // min_thrust_ratio m g
-  kFreeFallThrust,                 // kFreeFallThrust m g
+  kThrustTolerance,                // singularity.thrust m: free fall below this |t|, N
+  kHeadingTolerance,               // singularity.heading: b3 parallel to c below this
   // Mixer.
   kAllocationInverse,  // P, rotors x 4, row-major: kAllocationInverse + 4 rotor + column
   kForceMin = kAllocationInverse + 4 * kRotors,

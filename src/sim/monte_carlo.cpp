@@ -90,7 +90,7 @@ TrialOutcome initial_outcome(const model::Vehicle& vehicle, const TrialInitial& 
 
 model::State initial_state(const model::Vehicle& vehicle, const TrialInitial& initial,
                            const control::Reference& reference) {
-  model::State s = model::hover_state(vehicle, reference.position);
+  model::State s = model::hover_state(vehicle, reference.flat.position);
   s.R_WB = initial.R_WB;
   s.omega_B = initial.omega_B;
   return s;
@@ -109,10 +109,10 @@ Schedule schedule(const MonteCarloOptions& o) {
 
 }  // namespace
 
-TrialOutcome run_trial(const model::Vehicle& vehicle, const BasinController& controller,
+TrialOutcome run_trial(const model::Vehicle& vehicle, const control::AnyController& controller,
                        const TrialInitial& initial, const control::Reference& reference,
                        const control::GeometricGains& basin_gains, const MonteCarloOptions& o) {
-  const Eigen::Matrix3d R_hover = math::rotation_from_euler_zxy({0.0, 0.0, reference.yaw});
+  const Eigen::Matrix3d R_hover = math::rotation_from_euler_zxy({0.0, 0.0, reference.flat.yaw});
   TrialOutcome out = initial_outcome(vehicle, initial, R_hover, basin_gains);
   model::State s = initial_state(vehicle, initial, reference);
   const model::Integrator integrator(vehicle, o.physics_dt);
@@ -121,7 +121,7 @@ TrialOutcome run_trial(const model::Vehicle& vehicle, const BasinController& con
   bool inside = true;
   model::RotorSpeedCommand command;
   for (long k = 0; k <= steps; ++k) {
-    if (!finite_state(s) || (s.position - reference.position).norm() > o.max_position_error ||
+    if (!finite_state(s) || (s.position - reference.flat.position).norm() > o.max_position_error ||
         s.omega_B.norm() > o.max_body_rate_bound) {
       out.diverged = true;
       inside = false;
@@ -129,7 +129,7 @@ TrialOutcome run_trial(const model::Vehicle& vehicle, const BasinController& con
     }
     if (k >= window_start) {
       const double att = math::rotation_angle(R_hover.transpose() * s.R_WB);
-      const double pos = (s.position - reference.position).norm();
+      const double pos = (s.position - reference.flat.position).norm();
       out.final_attitude_error = att;
       out.final_position_error = pos;
       if (att > c.attitude || s.omega_B.norm() > c.body_rate || s.velocity.norm() > c.speed ||
@@ -138,7 +138,7 @@ TrialOutcome run_trial(const model::Vehicle& vehicle, const BasinController& con
       }
     }
     if (k == steps) break;
-    command.speeds = model::rotor_speed_setpoints(vehicle, controller(s, reference));
+    command.speeds = model::rotor_speed_setpoints(vehicle, controller.compute(s, reference));
     for (long j = 0; j < substeps; ++j) s = integrator.step(s, command);
   }
   out.converged = inside && !out.diverged;
@@ -146,7 +146,7 @@ TrialOutcome run_trial(const model::Vehicle& vehicle, const BasinController& con
 }
 
 std::vector<TrialOutcome> run_trials(const model::Vehicle& vehicle,
-                                     const BasinController& controller,
+                                     const control::AnyController& controller,
                                      const std::vector<TrialInitial>& initial,
                                      const control::GeometricGains& basin_gains,
                                      const MonteCarloOptions& o) {
@@ -197,7 +197,7 @@ struct BatchedStudy {
 
 void fly_block(const BatchedStudy& st, BatchSimulator& sim, std::size_t first) {
   const control::Reference reference = control::Reference::hover();
-  const Eigen::Matrix3d R_hover = math::rotation_from_euler_zxy({0.0, 0.0, reference.yaw});
+  const Eigen::Matrix3d R_hover = math::rotation_from_euler_zxy({0.0, 0.0, reference.flat.yaw});
   const auto [substeps, steps, window_start] = schedule(st.o);
   const ConvergenceCriterion& c = st.o.criterion;
   // Above this cosine the attitude is certainly within c.attitude (the margin covers the
@@ -419,7 +419,7 @@ std::vector<std::string> basin_diagnostic_names() {
 }
 
 DiagnosticsFn basin_diagnostics(const control::GeometricController& controller,
-                                std::function<control::Reference(double)> reference) {
+                                ReferenceSource reference) {
   if (!reference) throw InputError("reference", "is empty");
   return [&controller, reference = std::move(reference)](double t, const model::State& s,
                                                          const model::Command&, double* out) {

@@ -91,14 +91,14 @@ inline control::Reference random_reference(std::mt19937_64& gen) {
   const auto vec = [&](double a) {
     return Eigen::Vector3d(uniform(gen, -a, a), uniform(gen, -a, a), uniform(gen, -a, a));
   };
-  r.position = vec(1.0);
-  r.velocity = vec(2.0);
-  r.acceleration = vec(3.0);
-  r.jerk = vec(5.0);
-  r.snap = vec(20.0);
-  r.yaw = uniform(gen, -std::numbers::pi, std::numbers::pi);
-  r.yaw_rate = uniform(gen, -1.0, 1.0);
-  r.yaw_acceleration = uniform(gen, -2.0, 2.0);
+  r.flat.position = vec(1.0);
+  r.flat.velocity = vec(2.0);
+  r.flat.acceleration = vec(3.0);
+  r.flat.jerk = vec(5.0);
+  r.flat.snap = vec(20.0);
+  r.flat.yaw = uniform(gen, -std::numbers::pi, std::numbers::pi);
+  r.flat.yaw_rate = uniform(gen, -1.0, 1.0);
+  r.flat.yaw_acceleration = uniform(gen, -2.0, 2.0);
   if (uniform(gen, 0.0, 1.0) < 0.3) {
     r.has_body_rates = true;
     r.omega_des = vec(2.0);

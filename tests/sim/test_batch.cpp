@@ -63,11 +63,11 @@ Case random_case(int members, std::uint64_t seed) {
   }
   // Free fall: at the reference with r''_T = -g e3 the commanded force is zero.
   c.references[1] = control::Reference::hover(c.states[1].position);
-  c.references[1].acceleration.z() = -c.vehicles[1].vehicle.gravity();
+  c.references[1].flat.acceleration.z() = -c.vehicles[1].vehicle.gravity();
   c.states[1].velocity.setZero();
   // A horizontal force along the heading: b3_des parallel to c.
   c.references[2] = control::Reference::hover(c.states[2].position);
-  c.references[2].acceleration = Eigen::Vector3d(4.0, 0.0, -c.vehicles[2].vehicle.gravity());
+  c.references[2].flat.acceleration = Eigen::Vector3d(4.0, 0.0, -c.vehicles[2].vehicle.gravity());
   c.states[2].velocity.setZero();
   // A request far beyond the mixer's reach.
   c.vehicles[5].gains.position *= 1e12;

@@ -98,7 +98,7 @@ BatchSimulator special_cases_batch(int threads) {
   model::State s = model::hover_state(vehicles[0].vehicle);
   b.set_state(51, s);
   control::Reference falling = control::Reference::hover();
-  falling.acceleration.z() = -vehicles[0].vehicle.gravity();
+  falling.flat.acceleration.z() = -vehicles[0].vehicle.gravity();
   b.set_reference(51, falling);
   s.omega_B = Eigen::Vector3d(3000.0, -1000.0, 500.0);
   b.set_state(54, s);

@@ -1,5 +1,5 @@
 // The Monte Carlo study on the batched simulator against the single-vehicle study
-// (run_trials with a BasinController): the same outcomes, for any thread count, and a
+// (run_trials with a control::AnyController): the same outcomes, for any thread count, and a
 // gain and parameter sweep against per-vehicle single-vehicle runs.
 #include <gtest/gtest.h>
 
@@ -14,9 +14,9 @@
 namespace flatflight::sim {
 namespace {
 
-// The single-vehicle study's controller: the geometric one behind the type-erased law.
-BasinController law_of(const control::GeometricController& geo) {
-  return [&geo](const model::State& s, const control::Reference& r) { return geo.compute(s, r); };
+// The single-vehicle study's controller: the geometric one, type-erased.
+control::AnyController law_of(const control::GeometricController& geo) {
+  return geo;
 }
 
 void expect_same_outcome(const TrialOutcome& a, const TrialOutcome& b, std::size_t i) {
@@ -36,7 +36,7 @@ void expect_same_outcome(const TrialOutcome& a, const TrialOutcome& b, std::size
 TEST(BatchMonteCarlo, SameOutcomesAsTheSingleVehicleStudy) {
   const model::Vehicle v = model::preset("hummingbird");
   const control::GeometricController geo(v);
-  const BasinController law = law_of(geo);
+  const control::AnyController law = law_of(geo);
   MonteCarloOptions o;
   o.trials = 150;  // two full blocks and a partial one
   o.duration = 3.0;
@@ -64,7 +64,7 @@ TEST(BatchMonteCarlo, DivergenceIsDetectedAsInTheSingleVehicleStudy) {
   model::VehicleParams p = model::preset_params("crazyflie");
   const model::Vehicle v(p);
   const control::GeometricController geo(v);
-  const BasinController law = law_of(geo);
+  const control::AnyController law = law_of(geo);
   MonteCarloOptions o;
   o.trials = 40;
   o.duration = 1.0;

@@ -1,5 +1,5 @@
 #pragma once
-// Newton-Euler dynamics of math.md with rotor speeds as state, and a fixed-step integrator.
+// Newton-Euler dynamics of docs/math.md with rotor speeds as state, and a fixed-step integrator.
 //
 //   m r'' = -m g e3 + R (sum F_i) e3 + R F_drag(v_B) + f_ext
 //   J w'  = u2 - w x J w + tau_ext,      R' = R hat(w),
@@ -44,16 +44,18 @@ RigidBodyDerivative rigid_body_derivative(const Vehicle& vehicle, const State& s
                                           const Disturbance& disturbance);
 
 // A fixed-step integrator for one vehicle; precomputes the motor-lag decay for its step.
+// Holds its own copy of the vehicle (nothing to keep alive beside it).
 class Integrator {
  public:
-  Integrator(const Vehicle& vehicle, double dt);
+  Integrator(Vehicle vehicle, double dt);
   double dt() const { return dt_; }
+  const Vehicle& vehicle() const { return vehicle_; }
   // One step. `command` must already be saturated; it is held over the step.
   State step(const State& state, const RotorSpeedCommand& command,
              const Disturbance& disturbance = {}) const;
 
  private:
-  const Vehicle* vehicle_;
+  Vehicle vehicle_;
   double dt_;
   // Per rotor: 1 (0 without lag), exp(-h/(2 tau)), exp(-h/tau).
   RotorVector decay_start_, decay_half_, decay_full_;
