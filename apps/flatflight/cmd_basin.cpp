@@ -63,7 +63,10 @@ int cmd_basin(const Arguments& argv) {
   if (args.help_requested()) {
     std::printf("%s", format_help("flatflight basin --vehicle PRESET --controller geometric|hover "
                                   "--trials N --seed S --out DIR",
-                                  "Monte Carlo basin of attraction about hover.", kSpecs)
+                                  "Monte Carlo basin of attraction about hover. Under mpirun -n "
+                                  "K (built with MPI) the trials are split across K processes; "
+                                  "the files are the same.",
+                                  kSpecs)
                           .c_str());
     return 0;
   }
