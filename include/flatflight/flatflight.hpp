@@ -41,6 +41,8 @@
 #include "flatflight/model/state.hpp"
 #include "flatflight/model/vehicle.hpp"
 #include "flatflight/planning/waypoint_problem.hpp"
+#include "flatflight/sim/batch.hpp"
+#include "flatflight/sim/batch_shard.hpp"
 #include "flatflight/sim/flight.hpp"
 #include "flatflight/sim/monte_carlo.hpp"
 #include "flatflight/sim/simulator.hpp"
