@@ -76,6 +76,8 @@ if(FLATFLIGHT_MPI)
     COMPILE_DEFINITIONS FLATFLIGHT_HAVE_MPI=1)
 endif()
 
+include(cmake/report.cmake)  # the report's bundle, embedded into the library
+
 if(FLATFLIGHT_BUILD_APPS)
   file(GLOB FLATFLIGHT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/flatflight/*.cpp)
   add_executable(flatflight_cli ${FLATFLIGHT_APP_SOURCES})

@@ -12,7 +12,9 @@
 #include "flatflight/io/waypoints.hpp"
 #include "flatflight/planning/waypoint_problem.hpp"
 #include "flatflight/trajectory/derivative_order.hpp"
+#include "flatflight/model/presets.hpp"
 #include "flatflight/trajectory/refit.hpp"
+#include "report_hooks.hpp"
 
 namespace flatflight::cli {
 namespace {
@@ -128,7 +130,12 @@ int cmd_plan(const Arguments& argv) {
                  max_pieces > 0 ? "" : " (--max-pieces 31)");
   }
   std::printf("wrote: %s (%s)\n", out.c_str(), io::to_string(format).c_str());
-  return 0;
+  const std::filesystem::path out_path(out);
+  io::ReportOptions report = plan_report_options(
+      written, model::preset("crazyflie"), file.source,
+      format == io::TrajectoryFormat::kSamples ? "" : out_path.filename().string());
+  report.world = world_beside(args.positionals()[0]);
+  return write_run_report("plan", out_path.has_parent_path() ? out_path.parent_path() : ".", report);
 }
 
 }  // namespace flatflight::cli

@@ -1,7 +1,7 @@
 #pragma once
 // The public API of flatflight in one include. The main job, plan -> check -> fly:
 //
-//   planning::plan_waypoints(io::WaypointFile)  or  planning::plan(MinimumDerivativeProblem)
+//   planning::plan_waypoints(io::WaypointFile)  or  planning::plan_minimum_derivative(MinimumDerivativeProblem)
 //     -> planning::PlannedTrajectory (a trajectory::PiecewisePolynomial and its cost)
 //   sim::fly(vehicle, trajectory, sim::FlightSettings)
 //     -> sim::FlightResult: flatness::FeasibilityReport, the simulation log, FlightMetrics
@@ -30,6 +30,7 @@
 #include "flatflight/io/crazyflie_csv.hpp"
 #include "flatflight/io/flight_files.hpp"
 #include "flatflight/io/log_csv.hpp"
+#include "flatflight/io/report.hpp"
 #include "flatflight/io/samples_csv.hpp"
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/io/trajectory_json.hpp"
@@ -40,7 +41,16 @@
 #include "flatflight/model/presets.hpp"
 #include "flatflight/model/state.hpp"
 #include "flatflight/model/vehicle.hpp"
+#include "flatflight/planning/corridor.hpp"
+#include "flatflight/planning/example_worlds.hpp"
+#include "flatflight/planning/geometry.hpp"
+#include "flatflight/planning/path.hpp"
+#include "flatflight/planning/planner.hpp"
+#include "flatflight/planning/safe_trajectory.hpp"
+#include "flatflight/planning/thrust_direction.hpp"
 #include "flatflight/planning/waypoint_problem.hpp"
+#include "flatflight/planning/window.hpp"
+#include "flatflight/planning/world.hpp"
 #include "flatflight/sim/batch.hpp"
 #include "flatflight/sim/batch_shard.hpp"
 #include "flatflight/sim/flight.hpp"
