@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "batch_fixtures.hpp"
 #include "flatflight/error.hpp"
@@ -128,8 +129,8 @@ TEST(Batch, AgreesWithTheSingleVehiclePathStepByStep) {
       }
     }
   }
-  RecordProperty("worst_command_difference", std::to_string(worst_command));
-  RecordProperty("worst_state_difference", std::to_string(worst_state));
+  RecordProperty("worst_command_difference", (std::ostringstream() << worst_command).str());
+  RecordProperty("worst_state_difference", (std::ostringstream() << worst_state).str());
 }
 
 // The cases the vector loop hands over were met (else the test above proves less).
@@ -152,7 +153,9 @@ TEST(Batch, TheTestCaseReachesEverySpecialCase) {
 }
 
 // A closed loop flown for 2 s both ways, without resynchronising: recoveries from any
-// attitude stay within 1e-9 of the single-vehicle path.
+// attitude stay within 1e-9 of the single-vehicle path. On x86-64, where neither path fuses
+// multiply-adds, the two give the same bits (worst_difference 0); the margin is for
+// targets whose baseline contracts the single-vehicle code into FMAs.
 TEST(Batch, ClosedLoopRecoveriesMatchTheSingleVehiclePath) {
   std::mt19937_64 gen(17);
   const model::Vehicle v = model::preset("hummingbird");
@@ -176,12 +179,14 @@ TEST(Batch, ClosedLoopRecoveriesMatchTheSingleVehiclePath) {
     }
     batch.step();
   }
+  double worst = 0.0;
   for (int i = 0; i < kMembers; ++i) {
-    EXPECT_LE(state_difference(batch.state(static_cast<std::size_t>(i)),
-                               single[static_cast<std::size_t>(i)]),
-              1e-9)
-        << "member " << i;
+    const double d = state_difference(batch.state(static_cast<std::size_t>(i)),
+                                      single[static_cast<std::size_t>(i)]);
+    worst = std::max(worst, d);
+    EXPECT_LE(d, 1e-9) << "member " << i;
   }
+  RecordProperty("worst_difference", (std::ostringstream() << worst).str());
 }
 
 void expect_same_bits(const BatchSimulator& a, std::size_t ia, const BatchSimulator& b,
