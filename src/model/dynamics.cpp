@@ -36,14 +36,19 @@ RigidBodyDerivative rigid_body_derivative(const Vehicle& vehicle, const State& s
                                           const Vector4d& wrench, const Disturbance& d) {
   const VehicleParams& p = vehicle.params();
   Vector3d force_B(0.0, 0.0, wrench[0]);
+  const Vector3d v_air = s.velocity - d.air_velocity_W;  // drag sees the air, not the ground
   if (!p.linear_drag.isZero() || !p.quadratic_drag.isZero()) {
-    const Vector3d v_B = s.R_WB.transpose() * s.velocity;
+    const Vector3d v_B = s.R_WB.transpose() * v_air;
     force_B -= p.linear_drag.cwiseProduct(v_B) +
                p.quadratic_drag.cwiseProduct(v_B.cwiseAbs().cwiseProduct(v_B));
   }
+  Vector3d force_W = d.force_W;
+  if (d.air_drag_linear != 0.0 || d.air_drag_quadratic != 0.0) {
+    force_W -= (d.air_drag_linear + d.air_drag_quadratic * v_air.norm()) * v_air;
+  }
   RigidBodyDerivative out;
   out.velocity = s.velocity;
-  out.acceleration = (s.R_WB * force_B + d.force_W) / p.mass;
+  out.acceleration = (s.R_WB * force_B + force_W) / p.mass;
   out.acceleration.z() -= p.gravity;
   out.R_dot = s.R_WB * math::hat(s.omega_B);
   const Vector3d moment = wrench.tail<3>() + d.torque_B;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "flatflight/error.hpp"
@@ -44,6 +45,50 @@ struct Running {
   model::RotorSpeedCommand setpoints;
   long steps_per_control;
 };
+
+// The air over the step, evaluated at its middle (second order in the step for a
+// time-varying gust held over it).
+void add_wind(const Wind& wind, std::size_t agent, double t, model::Disturbance& d) {
+  if (!wind.calm()) d.air_velocity_W += wind_velocity(wind, t);
+  const AirDrag& drag = air_drag(wind, agent);
+  d.air_drag_linear += drag.linear;
+  d.air_drag_quadratic += drag.quadratic;
+}
+
+// The contact system, or none when no contact can happen (one vehicle, no ground).
+std::optional<ContactSystem> make_contacts(const std::vector<Agent>& agents, const Options& o,
+                                           long steps) {
+  validate(ContactMaterial{o.restitution, o.friction}, "");
+  validate(o.ground);
+  validate(o.contact);
+  if (!o.shapes.empty() && o.shapes.size() != agents.size()) {
+    throw InputError("shapes", "has " + std::to_string(o.shapes.size()) + " entries for " +
+                                   std::to_string(agents.size()) + " vehicles");
+  }
+  std::vector<ContactBody> bodies;
+  bodies.reserve(agents.size());
+  bool above_ground = true;
+  double gravity = 0.0;
+  for (std::size_t i = 0; i < agents.size(); ++i) {
+    const model::Vehicle& v = agents[i].vehicle;
+    bodies.push_back(contact_body(
+        v, o.shapes.empty() ? collision_shape(v.params()) : o.shapes[i]));
+    const model::State& s = agents[i].initial;
+    above_ground = above_ground &&
+                   lowest_point(bodies.back().shape, s.position, s.R_WB) >= o.ground.height;
+    gravity = std::max(gravity, v.gravity());
+  }
+  ContactWorld world;
+  world.vehicle_contact = o.collisions && agents.size() > 1;
+  world.vehicles = {o.restitution, o.friction};
+  world.ground = o.ground.mode == GroundMode::kOn ||
+                 (o.ground.mode == GroundMode::kAuto && above_ground);
+  world.ground_height = o.ground.height;
+  world.ground_material = {o.ground.restitution, o.ground.friction};
+  world.solver = o.contact;
+  if (!world.vehicle_contact && !world.ground) return std::nullopt;
+  return ContactSystem(std::move(bodies), world, o.physics_dt, gravity, steps);
+}
 
 }  // namespace
 
@@ -110,6 +155,19 @@ Result simulate(std::vector<Agent>& agents, const Options& o) {
   }
   std::size_t next_impulse = 0;
 
+  validate(o.wind, agents.size());
+  std::optional<ContactSystem> contacts = make_contacts(agents, o, steps);
+  std::vector<model::State*> states;
+  states.reserve(run.size());
+  for (Running& r : run) states.push_back(&r.state);
+  auto finish = [&] {
+    for (const Running& rr : run) result.final_states.push_back(rr.state);
+    if (contacts) {
+      result.contacts = contacts->take_events();
+      result.contact = contacts->summary();
+    }
+  };
+
   for (long k = 0;; ++k) {
     const double t = static_cast<double>(k) * dt;
     for (std::size_t i = 0; i < agents.size(); ++i) {
@@ -143,8 +201,9 @@ Result simulate(std::vector<Agent>& agents, const Options& o) {
     }
     for (std::size_t i = 0; i < agents.size(); ++i) {
       Running& r = run[i];
-      const model::Disturbance d =
+      model::Disturbance d =
           agents[i].disturbance ? agents[i].disturbance(t, r.state) : model::Disturbance{};
+      add_wind(o.wind, i, t + 0.5 * dt, d);
       r.state = r.integrator.step(r.state, r.setpoints, d);
       const std::string why = divergence_reason(r.state, o);
       if (!why.empty()) {
@@ -154,34 +213,13 @@ Result simulate(std::vector<Agent>& agents, const Options& o) {
         result.diverged = true;
         result.divergence_time = t + dt;
         result.message = ss.str();
-        for (const Running& rr : run) result.final_states.push_back(rr.state);
+        finish();
         return result;
       }
     }
-    if (o.collisions && agents.size() > 1) {
-      for (std::size_t i = 0; i < agents.size(); ++i) {
-        for (std::size_t j = i + 1; j < agents.size(); ++j) {
-          model::State& a = run[i].state;
-          model::State& b = run[j].state;
-          const Eigen::Vector3d d = b.position - a.position;
-          const double dist = d.norm();
-          const double reach = agents[i].vehicle.params().radius + agents[j].vehicle.params().radius;
-          if (dist >= reach || dist == 0.0) continue;
-          const Eigen::Vector3d n = d / dist;
-          const double closing = (b.velocity - a.velocity).dot(n);
-          if (closing >= 0.0) continue;
-          // Frictionless spheres: a normal impulse that reverses restitution x closing speed.
-          const double ma = agents[i].vehicle.mass(), mb = agents[j].vehicle.mass();
-          const double J = -(1.0 + o.restitution) * closing / (1.0 / ma + 1.0 / mb);
-          a.velocity -= J / ma * n;
-          b.velocity += J / mb * n;
-          result.collisions.push_back(
-              {t + dt, static_cast<int>(i), static_cast<int>(j), -closing});
-        }
-      }
-    }
+    if (contacts) contacts->step(t + dt, states);
   }
-  for (const Running& r : run) result.final_states.push_back(r.state);
+  finish();
   return result;
 }
 

@@ -112,8 +112,8 @@ TEST(Simulator, ImpulsesAndCollisionsConserveMomentum) {
   o.impulses = {{0.0, 0, Vector3d(v.mass() * 1.0, 0, 0), Vector3d::Zero()},
                 {0.0, 1, Vector3d(-v.mass() * 1.0, 0, 0), Vector3d::Zero()}};
   const sim::Result r = sim::simulate(agents, o);
-  ASSERT_EQ(r.collisions.size(), 1u);
-  EXPECT_NEAR(r.collisions[0].relative_speed, 2.0, 1e-9);
+  ASSERT_EQ(r.contacts.size(), 1u);
+  EXPECT_NEAR(r.contacts[0].relative_speed, 2.0, 1e-9);
   const Vector3d va = r.final_states[0].velocity, vb = r.final_states[1].velocity;
   EXPECT_NEAR(va.x() + vb.x(), 0.0, 1e-12);     // momentum
   EXPECT_NEAR(vb.x() - va.x(), 0.5 * 2.0, 1e-9);  // restitution

@@ -1,7 +1,7 @@
 #pragma once
 // Newton-Euler dynamics of math.md with rotor speeds as state, and a fixed-step integrator.
 //
-//   m r'' = -m g e3 + R (sum F_i) e3 + R F_drag(v_B) + f_ext
+//   m r'' = -m g e3 + R (sum F_i) e3 + R F_drag(v_B) + F_air(v_a) + f_ext,  v_a = v - v_wind
 //   J w'  = u2 - w x J w + tau_ext,      R' = R hat(w),
 //   w_i'  = (w_i,cmd - w_i) / tau_i      (first-order motor lag, set-points saturated)
 //
@@ -16,10 +16,17 @@
 
 namespace flatflight::model {
 
-// External force (world frame) and torque (body frame), constant over a step.
+// External force (world frame) and torque (body frame), and the air the vehicle flies in,
+// all constant over a step. Drag acts on the air-relative velocity v_a = v - air_velocity_W:
+// the vehicle's own (VehicleParams::linear_drag, quadratic_drag, body axes) and the isotropic
+// F = -(air_drag_linear + air_drag_quadratic |v_a|) v_a (world frame), which gives wind a
+// force on a vehicle whose parameters carry no drag.
 struct Disturbance {
   Vector3d force_W = Vector3d::Zero();
   Vector3d torque_B = Vector3d::Zero();
+  Vector3d air_velocity_W = Vector3d::Zero();  // m/s, the wind at the vehicle
+  double air_drag_linear = 0.0;                // N/(m/s)
+  double air_drag_quadratic = 0.0;             // N/(m/s)^2
 };
 
 // What the rotor speeds were commanded to, already saturated (see rotor_speed_setpoints).

@@ -1,12 +1,15 @@
 #pragma once
 // The simulation loop: physics at its own substep, each vehicle's controller at its own
-// rate with a zero-order hold, several vehicles at once, scheduled impulses, sphere
-// collisions between vehicles, divergence detection, and a log at a chosen rate.
+// rate with a zero-order hold, several vehicles at once, scheduled impulses, wind and gusts,
+// rigid-body contact between the vehicles' shapes and with the ground (contact.hpp),
+// divergence detection, and a log at a chosen rate.
 #include <functional>
 #include <string>
 #include <vector>
 
 #include "flatflight/model/dynamics.hpp"
+#include "flatflight/sim/contact.hpp"
+#include "flatflight/sim/environment.hpp"
 
 namespace flatflight::sim {
 
@@ -43,8 +46,18 @@ struct Options {
   double physics_dt = 5e-4;   // s; each control period is a whole number of these
   double log_rate = 100.0;    // Hz; 0 logs nothing
   std::vector<Impulse> impulses;
-  bool collisions = true;     // spheres of VehicleParams::radius
-  double restitution = 0.5;   // of the normal relative velocity in a collision
+  // Contact (docs/simulation.md). Between vehicles: their collision shapes, Newton's
+  // restitution and Coulomb's friction below. The ground: on when every vehicle starts above
+  // it (GroundMode::kAuto), with its own restitution and friction.
+  bool collisions = true;     // contact between vehicles
+  double restitution = 0.5;   // Newton's coefficient, vehicle on vehicle
+  double friction = 0.3;      // Coulomb's coefficient, vehicle on vehicle
+  Ground ground;
+  ContactSolverOptions contact;
+  std::vector<CollisionShape> shapes;  // one per agent; empty: collision_shape(each vehicle)
+  // The air: mean wind and gusts through each vehicle's drag, and the drag for vehicles
+  // without drag coefficients. Evaluated at the middle of each physics step.
+  Wind wind;
   // Divergence: a non-finite state, or one beyond these bounds, stops the run.
   double max_position = 1e4;  // m
   double max_speed = 1e3;     // m/s
@@ -66,15 +79,10 @@ struct Log {
   std::vector<double> diagnostics;  // samples.size() x diagnostic_names.size(), row-major
 };
 
-struct Collision {
-  double time;
-  int a, b;
-  double relative_speed;  // m/s along the contact normal, before the impulse
-};
-
 struct Result {
   std::vector<Log> logs;  // one per agent, up to the end or the divergence
-  std::vector<Collision> collisions;
+  std::vector<Contact> contacts;  // contact events in the order they began
+  ContactSummary contact;         // whether the ground took part; what was dropped
   std::vector<model::State> final_states;
   bool diverged = false;
   double divergence_time = 0.0;

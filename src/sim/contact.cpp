@@ -1,0 +1,664 @@
+#include "flatflight/sim/contact.hpp"
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <utility>
+
+#include "flatflight/error.hpp"
+#include "flatflight/math/so3.hpp"
+
+namespace flatflight::sim {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+using Eigen::Vector4d;
+
+// ---------------------------------------------------------------------------------------------
+// Shapes
+
+CollisionShape make_shape(std::vector<Capsule> capsules) {
+  CollisionShape shape;
+  for (const Capsule& c : capsules) {
+    if (!c.p0.allFinite() || !c.p1.allFinite() || !std::isfinite(c.radius)) {
+      throw InputError("shape", "a capsule has a non-finite end point or radius");
+    }
+    if (c.radius < 0.0) throw InputError("shape", "a capsule has a negative radius");
+    shape.bounding_radius =
+        std::max(shape.bounding_radius, std::max(c.p0.norm(), c.p1.norm()) + c.radius);
+  }
+  // Capsules that share an end (the arms at the hull, a ring's neighbours) give one sphere.
+  const double same = 1e-12 * std::max(shape.bounding_radius, 1e-300);
+  auto add_end = [&](const Vector3d& p, double radius) {
+    for (Vector4d& e : shape.end_spheres) {
+      if ((e.head<3>() - p).norm() <= same) {
+        e[3] = std::max(e[3], radius);
+        return;
+      }
+    }
+    shape.end_spheres.emplace_back(p.x(), p.y(), p.z(), radius);
+  };
+  for (const Capsule& c : capsules) {
+    add_end(c.p0, c.radius);
+    add_end(c.p1, c.radius);
+  }
+  shape.capsules = std::move(capsules);
+  return shape;
+}
+
+CollisionShape collision_shape(const model::VehicleParams& p, const ShapeOptions& o) {
+  if (o.ring_segments < 3 || o.ring_segments > 64) {
+    throw InputError("shape.ring_segments",
+                     "must be between 3 and 64, got " + std::to_string(o.ring_segments));
+  }
+  require_finite(o.thickness, "shape.thickness");
+  if (o.thickness < 0.0) throw InputError("shape.thickness", "must not be negative");
+  const double height = o.thickness > 0.0 ? o.thickness : p.body_height;
+  std::vector<Capsule> capsules;
+  if (!(height > 0.0)) {
+    capsules.push_back({Vector3d::Zero(), Vector3d::Zero(), p.radius});
+    return make_shape(std::move(capsules));
+  }
+  const double r = 0.5 * height;
+  capsules.push_back({Vector3d::Zero(), Vector3d::Zero(), r});  // hull
+  const double ring = p.rotor_radius - r;
+  for (const model::Rotor& rotor : p.rotors) {
+    const Vector3d hub = rotor.position_B;
+    capsules.push_back({Vector3d::Zero(), hub, r});  // arm
+    if (!(ring > 0.0)) continue;
+    auto vertex = [&](int k) {
+      const double phi = 2.0 * std::numbers::pi * static_cast<double>(k) / o.ring_segments;
+      return Vector3d(hub + ring * Vector3d(std::cos(phi), std::sin(phi), 0.0));
+    };
+    for (int k = 0; k < o.ring_segments; ++k) capsules.push_back({vertex(k), vertex(k + 1), r});
+  }
+  return make_shape(std::move(capsules));
+}
+
+double lowest_point(const CollisionShape& shape, const Vector3d& position, const Matrix3d& R_WB) {
+  double lowest = position.z();
+  bool any = false;
+  for (const Vector4d& e : shape.end_spheres) {
+    const double z = position.z() + R_WB.row(2).dot(e.head<3>()) - e[3];
+    lowest = any ? std::min(lowest, z) : z;
+    any = true;
+  }
+  return lowest;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Segment distance [Eri05, 5.1.9]
+
+SegmentClosestPoints closest_points(const Vector3d& p0, const Vector3d& p1, const Vector3d& q0,
+                                    const Vector3d& q1) {
+  const Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  const double tiny = 1e-30;
+  SegmentClosestPoints out;
+  double s = 0.0, t = 0.0;
+  if (a <= tiny && e <= tiny) {
+    // two points
+  } else if (a <= tiny) {
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= tiny) {
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2);
+      const double denom = a * e - b * b;
+      if (denom > 1e-12 * a * e) {
+        s = std::clamp((b * f - c * e) / denom, 0.0, 1.0);
+      } else {
+        // Parallel: the middle of the overlap of q's projection onto p (or the nearer end).
+        const double u0 = -c / a, u1 = (b - c) / a;  // q0, q1 in p's parameter
+        const double lo = std::max(0.0, std::min(u0, u1)), hi = std::min(1.0, std::max(u0, u1));
+        s = lo <= hi ? 0.5 * (lo + hi) : (std::min(u0, u1) > 1.0 ? 1.0 : 0.0);
+      }
+      t = (b * s + f) / e;
+      if (t < 0.0) {
+        t = 0.0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1.0) {
+        t = 1.0;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  out.s = s;
+  out.t = t;
+  out.on_p = p0 + s * d1;
+  out.on_q = q0 + t * d2;
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Validation
+
+void validate(const ContactMaterial& m, const std::string& prefix) {
+  require_finite(m.restitution, prefix + "restitution");
+  require_finite(m.friction, prefix + "friction");
+  if (m.restitution < 0.0 || m.restitution > 1.0) {
+    throw InputError(
+        prefix + "restitution",
+        "must be between 0 and 1 (more would add energy), got " + std::to_string(m.restitution));
+  }
+  if (m.friction < 0.0) {
+    throw InputError(prefix + "friction",
+                     "must not be negative, got " + std::to_string(m.friction));
+  }
+}
+
+void validate(const ContactSolverOptions& o) {
+  require_finite(o.restitution_threshold, "contact.restitution_threshold");
+  require_finite(o.slop, "contact.slop");
+  require_finite(o.correction, "contact.correction");
+  require_finite(o.tolerance, "contact.tolerance");
+  if (o.restitution_threshold < 0.0) {
+    throw InputError("contact.restitution_threshold", "must not be negative");
+  }
+  if (o.slop < 0.0) throw InputError("contact.slop", "must not be negative");
+  if (o.correction < 0.0 || o.correction > 1.0) {
+    throw InputError("contact.correction", "must be between 0 and 1");
+  }
+  if (o.tolerance < 0.0) throw InputError("contact.tolerance", "must not be negative");
+  if (o.max_iterations < 1 || o.max_iterations > 100000) {
+    throw InputError("contact.max_iterations", "must be between 1 and 100000");
+  }
+  if (o.max_points < 1 || o.max_points > 1000000) {
+    throw InputError("contact.max_points", "must be between 1 and 1000000");
+  }
+  if (o.max_events < 0 || o.max_events > 100000000) {
+    throw InputError("contact.max_events", "must be between 0 and 1e8");
+  }
+}
+
+ContactBody contact_body(const model::Vehicle& vehicle, CollisionShape shape) {
+  return ContactBody{vehicle.mass(), vehicle.inertia(), std::move(shape)};
+}
+
+// ---------------------------------------------------------------------------------------------
+// The contact system
+
+struct ContactSystem::Motion {
+  Vector3d position = Vector3d::Zero();
+  Vector3d v = Vector3d::Zero(), w = Vector3d::Zero();  // m/s, rad/s (world frame)
+  Vector3d v_before = Vector3d::Zero(), w_before = Vector3d::Zero();
+  Matrix3d R = Matrix3d::Identity();
+  Matrix3d inertia_inverse_W = Matrix3d::Zero();
+  double inverse_mass = 0.0;
+  Vector3d displacement = Vector3d::Zero();  // position correction, m
+  bool involved = false;
+};
+
+struct ContactSystem::Row {
+  int a = kGround, b = 0;
+  Vector3d n = Vector3d::UnitZ(), r_a = Vector3d::Zero(), r_b = Vector3d::Zero();
+  Matrix3d K = Matrix3d::Zero(), K_inverse = Matrix3d::Zero();
+  double nKn = 0.0;
+  double u_n = 0.0;  // normal velocity before the step's impulses
+  double restitution = 0.0, friction = 0.0;
+  Vector3d lambda = Vector3d::Zero();  // N s on b
+  double push = 0.0;                   // position correction along n (m, weighted)
+};
+
+struct ContactSystem::PairSum {
+  Vector3d impulse = Vector3d::Zero(), weighted_point = Vector3d::Zero();
+  Vector3d weighted_normal = Vector3d::Zero();
+  double weight = 0.0, approach = 0.0;
+  int points = 0;
+};
+
+ContactSystem::ContactSystem(ContactSystem&&) noexcept = default;
+ContactSystem& ContactSystem::operator=(ContactSystem&&) noexcept = default;
+ContactSystem::~ContactSystem() = default;
+
+ContactSystem::ContactSystem(std::vector<ContactBody> bodies, const ContactWorld& world, double dt,
+                             double gravity, long max_steps)
+    : world_(world), dt_(dt) {
+  validate(world.vehicles, "");
+  validate(world.ground_material, "ground.");
+  validate(world.solver);
+  require_finite(world.ground_height, "ground.height");
+  if (!(dt > 0.0) || !std::isfinite(dt)) throw InputError("physics_dt", "must be positive");
+  restitution_threshold_ =
+      std::max(world.solver.restitution_threshold, 2.0 * std::abs(gravity) * dt);
+  const std::size_t n = bodies.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const ContactBody& cb = bodies[i];
+    const std::string field = "bodies[" + std::to_string(i) + "]";
+    if (!(cb.mass > 0.0) || !std::isfinite(cb.mass)) {
+      throw InputError(field + ".mass", "must be positive");
+    }
+    Body b;
+    b.mass = cb.mass;
+    b.inverse_mass = 1.0 / cb.mass;
+    b.inertia = cb.inertia;
+    b.inertia_inverse = cb.inertia.inverse();
+    if (!b.inertia_inverse.allFinite()) {
+      throw InputError(field + ".inertia", "must be invertible");
+    }
+    b.shape = cb.shape;
+    bodies_.push_back(std::move(b));
+  }
+  world_capsules_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) world_capsules_[i].resize(bodies_[i].shape.capsules.size());
+  transformed_.assign(n, 0);
+  const auto max_points = static_cast<std::size_t>(world.solver.max_points);
+  points_.reserve(max_points);
+  rows_.reserve(max_points);
+  motion_.resize(n);
+  involved_.reserve(n);
+  const std::size_t pairs = n + n * (n - 1) / 2;
+  open_event_.assign(pairs, -1);
+  sums_.resize(pairs);
+  touched_.reserve(std::min(pairs, max_points));
+  open_pairs_.reserve(pairs);
+  state_pointers_.resize(n);
+  // An event takes at least one step and is followed by a step without impulse.
+  const double bound =
+      max_steps > 0 ? static_cast<double>(pairs) * (static_cast<double>(max_steps) / 2.0 + 1.0)
+                    : static_cast<double>(world.solver.max_events);
+  events_.reserve(
+      static_cast<std::size_t>(std::min(static_cast<double>(world.solver.max_events), bound)));
+  summary_.ground = world.ground;
+}
+
+std::size_t ContactSystem::pair_index(int a, int b) const {
+  const auto n = bodies_.size();
+  const auto ub = static_cast<std::size_t>(b);
+  if (a == kGround) return ub;
+  const auto ua = static_cast<std::size_t>(a);
+  return n + ua * (2 * n - ua - 1) / 2 + (ub - ua - 1);
+}
+
+void ContactSystem::step(double t, std::span<model::State> states) {
+  for (std::size_t i = 0; i < states.size(); ++i) state_pointers_[i] = &states[i];
+  step(t, std::span<model::State* const>(state_pointers_.data(), states.size()));
+}
+
+void ContactSystem::step(double t, std::span<model::State* const> states) {
+  if (states.size() != bodies_.size()) {
+    throw InputError("states", "has " + std::to_string(states.size()) + " entries for " +
+                                   std::to_string(bodies_.size()) + " bodies");
+  }
+  points_.clear();
+  detect(states);
+  summary_.most_points = std::max(summary_.most_points, static_cast<int>(points_.size()));
+  if (!points_.empty()) {
+    solve(states);
+    correct(states);
+  }
+  log(t);
+}
+
+void ContactSystem::add_point(const ContactPoint& cp, std::size_t pair_start) {
+  // Capsules that share an end report the same point: keep the deepest of them.
+  const double same = 1e-9 * std::max(cp.depth, 1e-6);
+  for (std::size_t k = pair_start; k < points_.size(); ++k) {
+    ContactPoint& q = points_[k];
+    if ((q.point_W - cp.point_W).norm() <= same + 1e-12 && q.normal_W.dot(cp.normal_W) > 0.999) {
+      if (cp.depth > q.depth) q = cp;
+      return;
+    }
+  }
+  if (points_.size() < points_.capacity() &&
+      points_.size() < static_cast<std::size_t>(world_.solver.max_points)) {
+    points_.push_back(cp);
+    return;
+  }
+  ++summary_.points_dropped;
+  auto shallowest = std::min_element(
+      points_.begin(), points_.end(),
+      [](const ContactPoint& x, const ContactPoint& y) { return x.depth < y.depth; });
+  if (shallowest != points_.end() && shallowest->depth < cp.depth) *shallowest = cp;
+}
+
+void ContactSystem::detect(std::span<model::State* const> states) {
+  const int n = body_count();
+  std::fill(transformed_.begin(), transformed_.end(), 0);
+  if (world_.ground) {
+    const double h = world_.ground_height;
+    for (int i = 0; i < n; ++i) {
+      const model::State& s = *states[static_cast<std::size_t>(i)];
+      const Body& body = bodies_[static_cast<std::size_t>(i)];
+      if (s.position.z() - body.shape.bounding_radius >= h) continue;
+      const std::size_t start = points_.size();
+      for (const Vector4d& e : body.shape.end_spheres) {
+        const Vector3d c = s.position + s.R_WB * e.head<3>();
+        const double depth = h - (c.z() - e[3]);
+        if (!(depth > 0.0)) continue;
+        ContactPoint cp;
+        cp.a = kGround;
+        cp.b = i;
+        cp.point_W = Vector3d(c.x(), c.y(), h);
+        cp.normal_W = Vector3d::UnitZ();
+        cp.depth = depth;
+        add_point(cp, start);
+      }
+    }
+  }
+  if (!world_.vehicle_contact) return;
+  auto transform = [&](int i) {
+    const auto ui = static_cast<std::size_t>(i);
+    if (transformed_[ui]) return;
+    const model::State& s = *states[ui];
+    const std::vector<Capsule>& body = bodies_[ui].shape.capsules;
+    for (std::size_t k = 0; k < body.size(); ++k) {
+      world_capsules_[ui][k] = {s.position + s.R_WB * body[k].p0, s.position + s.R_WB * body[k].p1,
+                                body[k].radius};
+    }
+    transformed_[ui] = 1;
+  };
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const model::State& si = *states[static_cast<std::size_t>(i)];
+      const model::State& sj = *states[static_cast<std::size_t>(j)];
+      const double reach = bodies_[static_cast<std::size_t>(i)].shape.bounding_radius +
+                           bodies_[static_cast<std::size_t>(j)].shape.bounding_radius;
+      if ((sj.position - si.position).squaredNorm() >= reach * reach) continue;
+      transform(i);
+      transform(j);
+      const std::size_t start = points_.size();
+      for (const Capsule& ca : world_capsules_[static_cast<std::size_t>(i)]) {
+        const Vector3d mid_a = 0.5 * (ca.p0 + ca.p1);
+        const double reach_a = 0.5 * (ca.p1 - ca.p0).norm() + ca.radius;
+        for (const Capsule& cb : world_capsules_[static_cast<std::size_t>(j)]) {
+          const double both = reach_a + 0.5 * (cb.p1 - cb.p0).norm() + cb.radius;
+          if ((0.5 * (cb.p0 + cb.p1) - mid_a).squaredNorm() >= both * both) continue;
+          const SegmentClosestPoints c = closest_points(ca.p0, ca.p1, cb.p0, cb.p1);
+          const Vector3d d = c.on_q - c.on_p;
+          const double dist = d.norm(), radii = ca.radius + cb.radius;
+          if (!(dist < radii)) continue;
+          ContactPoint cp;
+          cp.a = i;
+          cp.b = j;
+          if (dist > 1e-12 * radii) {
+            cp.normal_W = d / dist;
+          } else {
+            // The centre lines cross: push along the line between the centres.
+            const Vector3d centres = sj.position - si.position;
+            cp.normal_W =
+                centres.norm() > 0.0 ? Vector3d(centres.normalized()) : Vector3d(Vector3d::UnitZ());
+          }
+          cp.depth = radii - dist;
+          cp.point_W =
+              0.5 * ((c.on_p + ca.radius * cp.normal_W) + (c.on_q - cb.radius * cp.normal_W));
+          add_point(cp, start);
+        }
+      }
+    }
+  }
+}
+
+namespace {
+
+double kinetic_energy(double mass, const Matrix3d& inertia, const Matrix3d& R, const Vector3d& v,
+                      const Vector3d& w) {
+  const Vector3d w_B = R.transpose() * w;
+  return 0.5 * mass * v.squaredNorm() + 0.5 * w_B.dot(inertia * w_B);
+}
+
+}  // namespace
+
+void ContactSystem::solve(std::span<model::State* const> states) {
+  involved_.clear();
+  for (Motion& m : motion_) m.involved = false;
+  auto involve = [&](int i) {
+    if (i == kGround) return;
+    Motion& m = motion_[static_cast<std::size_t>(i)];
+    if (m.involved) return;
+    const model::State& s = *states[static_cast<std::size_t>(i)];
+    const Body& b = bodies_[static_cast<std::size_t>(i)];
+    m.involved = true;
+    m.position = s.position;
+    m.R = s.R_WB;
+    m.v = m.v_before = s.velocity;
+    m.w = m.w_before = s.R_WB * s.omega_B;
+    m.inverse_mass = b.inverse_mass;
+    m.inertia_inverse_W = s.R_WB * b.inertia_inverse * s.R_WB.transpose();
+    m.displacement.setZero();
+    involved_.push_back(i);
+  };
+  rows_.clear();
+  for (const ContactPoint& cp : points_) {
+    involve(cp.a);
+    involve(cp.b);
+    Row row;
+    row.a = cp.a;
+    row.b = cp.b;
+    row.n = cp.normal_W;
+    const Motion& mb = motion_[static_cast<std::size_t>(cp.b)];
+    row.r_b = cp.point_W - mb.position;
+    const Matrix3d hb = math::hat(row.r_b);
+    // [Mir96] K = (1/m_a + 1/m_b) I - [r_a]x I_a^-1 [r_a]x - [r_b]x I_b^-1 [r_b]x
+    row.K = mb.inverse_mass * Matrix3d::Identity() - hb * mb.inertia_inverse_W * hb;
+    Vector3d u = mb.v + mb.w.cross(row.r_b);
+    if (cp.a != kGround) {
+      const Motion& ma = motion_[static_cast<std::size_t>(cp.a)];
+      row.r_a = cp.point_W - ma.position;
+      const Matrix3d ha = math::hat(row.r_a);
+      row.K += ma.inverse_mass * Matrix3d::Identity() - ha * ma.inertia_inverse_W * ha;
+      u -= ma.v + ma.w.cross(row.r_a);
+      row.restitution = world_.vehicles.restitution;
+      row.friction = world_.vehicles.friction;
+    } else {
+      row.restitution = world_.ground_material.restitution;
+      row.friction = world_.ground_material.friction;
+    }
+    row.K_inverse = row.K.inverse();
+    row.nKn = row.n.dot(row.K * row.n);
+    row.u_n = u.dot(row.n);
+    rows_.push_back(row);
+  }
+  for (std::size_t k = 0; k < rows_.size(); ++k) points_[k].approach_speed = -rows_[k].u_n;
+
+  double energy_before = 0.0;
+  for (int i : involved_) {
+    const Motion& m = motion_[static_cast<std::size_t>(i)];
+    const Body& b = bodies_[static_cast<std::size_t>(i)];
+    energy_before += kinetic_energy(b.mass, b.inertia, m.R, m.v_before, m.w_before);
+  }
+  auto energy_gained = [&]() {
+    double after = 0.0;
+    for (int i : involved_) {
+      const Motion& m = motion_[static_cast<std::size_t>(i)];
+      const Body& b = bodies_[static_cast<std::size_t>(i)];
+      after += kinetic_energy(b.mass, b.inertia, m.R, m.v, m.w);
+    }
+    return after > energy_before * (1.0 + 1e-12) + 1e-300;
+  };
+  auto restart = [&]() {
+    for (int i : involved_) {
+      Motion& m = motion_[static_cast<std::size_t>(i)];
+      m.v = m.v_before;
+      m.w = m.w_before;
+    }
+    for (Row& row : rows_) row.lambda.setZero();
+  };
+  bool limit = !sweep(1.0, true);
+  if (energy_gained()) {
+    ++summary_.friction_fallbacks;
+    restart();
+    limit = !sweep(0.0, true);
+    if (energy_gained()) {
+      ++summary_.inelastic_fallbacks;
+      restart();
+      limit = !sweep(0.0, false);
+    }
+  }
+  if (limit) ++summary_.iteration_limits;
+  for (int i : involved_) {
+    const Motion& m = motion_[static_cast<std::size_t>(i)];
+    model::State& s = *states[static_cast<std::size_t>(i)];
+    s.velocity = m.v;
+    s.omega_B = m.R.transpose() * m.w;
+  }
+  for (std::size_t k = 0; k < rows_.size(); ++k) points_[k].impulse_W = rows_[k].lambda;
+}
+
+// Projected block Gauss-Seidel [Cat05]; each block is the one-point solution (contact.hpp).
+// Returns false when the sweeps ran out before the impulses settled.
+bool ContactSystem::sweep(double friction_scale, bool elastic) {
+  const double threshold = restitution_threshold_;
+  for (int iteration = 0; iteration < world_.solver.max_iterations; ++iteration) {
+    double largest_change = 0.0, largest = 0.0;
+    for (Row& row : rows_) {
+      Motion& mb = motion_[static_cast<std::size_t>(row.b)];
+      Motion* ma = row.a == kGround ? nullptr : &motion_[static_cast<std::size_t>(row.a)];
+      Vector3d u = mb.v + mb.w.cross(row.r_b);
+      if (ma) u -= ma->v + ma->w.cross(row.r_a);
+      const Vector3d u0 = u - row.K * row.lambda;  // what the other points leave
+      const double u0_n = u0.dot(row.n);
+      // Newton's target; a contact that was separating may close as fast as it separated
+      // (so pushing it cannot add energy), one closing slowly is inelastic.
+      const double target = row.u_n > 0.0                       ? -row.u_n
+                            : (elastic && row.u_n < -threshold) ? -row.restitution * row.u_n
+                                                                : 0.0;
+      Vector3d lambda = Vector3d::Zero();
+      if (u0_n < target) {
+        const double mu = friction_scale * row.friction;
+        const Vector3d stick = row.K_inverse * (target * row.n - u0);
+        const double stick_n = stick.dot(row.n);
+        const Vector3d stick_t = stick - stick_n * row.n;
+        if (stick_n > 0.0 && stick_t.norm() <= mu * stick_n) {
+          lambda = stick;
+        } else {
+          // Slide: friction opposes u0's tangential part (or, with none, the sticking impulse
+          // gives the direction).
+          const Vector3d slip = u0 - u0_n * row.n;
+          Vector3d d = Vector3d::Zero();
+          if (slip.norm() > 1e-12 + 1e-9 * u0.norm()) {
+            d = -slip.normalized();
+          } else if (stick_t.norm() > 0.0) {
+            d = stick_t.normalized();
+          }
+          const Vector3d direction = row.n + mu * d;
+          const double den = row.n.dot(row.K * direction);
+          // Where friction would make the normal response vanish (den <= 0), no impulse
+          // along the cone can meet the target: that point is solved frictionless.
+          lambda = den > 1e-3 * row.nKn ? Vector3d((target - u0_n) / den * direction)
+                                        : Vector3d((target - u0_n) / row.nKn * row.n);
+        }
+      }
+      const Vector3d change = lambda - row.lambda;
+      if (!change.isZero()) {
+        mb.v += mb.inverse_mass * change;
+        mb.w += mb.inertia_inverse_W * row.r_b.cross(change);
+        if (ma) {
+          ma->v -= ma->inverse_mass * change;
+          ma->w -= ma->inertia_inverse_W * row.r_a.cross(change);
+        }
+        row.lambda = lambda;
+      }
+      largest_change = std::max(largest_change, change.norm());
+      largest = std::max(largest, lambda.norm());
+    }
+    if (largest_change <= world_.solver.tolerance * largest) return true;
+  }
+  return false;
+}
+
+// Split-impulse position correction: translations only, weighted by inverse mass, so that
+// the velocities and the centre of mass of a pair are untouched.
+void ContactSystem::correct(std::span<model::State* const> states) {
+  const double beta = world_.solver.correction, slop = world_.solver.slop;
+  if (!(beta > 0.0)) return;
+  bool any = false;
+  for (std::size_t k = 0; k < rows_.size(); ++k) {
+    rows_[k].push = 0.0;
+    any = any || points_[k].depth > slop;
+  }
+  if (!any) return;
+  const int sweeps = std::min(world_.solver.max_iterations, 30);
+  for (int iteration = 0; iteration < sweeps; ++iteration) {
+    for (std::size_t k = 0; k < rows_.size(); ++k) {
+      Row& row = rows_[k];
+      const double goal = beta * std::max(0.0, points_[k].depth - slop);
+      Motion& mb = motion_[static_cast<std::size_t>(row.b)];
+      Motion* ma = row.a == kGround ? nullptr : &motion_[static_cast<std::size_t>(row.a)];
+      double moved = mb.displacement.dot(row.n);
+      double weight = mb.inverse_mass;
+      if (ma) {
+        moved -= ma->displacement.dot(row.n);
+        weight += ma->inverse_mass;
+      }
+      const double push = std::max(0.0, row.push + (goal - moved) / weight);
+      const double change = push - row.push;
+      row.push = push;
+      mb.displacement += mb.inverse_mass * change * row.n;
+      if (ma) ma->displacement -= ma->inverse_mass * change * row.n;
+    }
+  }
+  for (int i : involved_) {
+    states[static_cast<std::size_t>(i)]->position +=
+        motion_[static_cast<std::size_t>(i)].displacement;
+  }
+}
+
+void ContactSystem::log(double t) {
+  touched_.clear();
+  for (const ContactPoint& cp : points_) {
+    const double weight = cp.impulse_W.dot(cp.normal_W);
+    if (!(weight > 0.0)) continue;
+    const std::size_t p = pair_index(cp.a, cp.b);
+    PairSum& sum = sums_[p];
+    if (sum.points == 0) {
+      sum = PairSum{};
+      touched_.push_back(static_cast<int>(p));
+    }
+    sum.impulse += cp.impulse_W;
+    sum.weighted_point += weight * cp.point_W;
+    sum.weighted_normal += weight * cp.normal_W;
+    sum.weight += weight;
+    sum.approach = sum.points == 0 ? cp.approach_speed : std::max(sum.approach, cp.approach_speed);
+    ++sum.points;
+  }
+  // Events of pairs without an impulse this step end.
+  for (int p : open_pairs_) {
+    if (sums_[static_cast<std::size_t>(p)].points == 0)
+      open_event_[static_cast<std::size_t>(p)] = -1;
+  }
+  open_pairs_.clear();
+  for (int p : touched_) {
+    const auto up = static_cast<std::size_t>(p);
+    PairSum& sum = sums_[up];
+    int& open = open_event_[up];
+    if (open == -1) {
+      if (events_.size() < static_cast<std::size_t>(world_.solver.max_events) &&
+          events_.size() < events_.capacity()) {
+        Contact c;
+        c.time = t;
+        const ContactPoint* first = nullptr;
+        for (const ContactPoint& cp : points_) {
+          if (pair_index(cp.a, cp.b) == up) {
+            first = &cp;
+            break;
+          }
+        }
+        c.a = first->a;
+        c.b = first->b;
+        c.point_W = sum.weighted_point / sum.weight;
+        c.normal_W = sum.weighted_normal.normalized();
+        c.relative_speed = sum.approach;
+        c.points = sum.points;
+        events_.push_back(c);
+        open = static_cast<int>(events_.size() - 1);
+      } else {
+        ++summary_.events_dropped;
+        open = -2;  // dropped, but still going on
+      }
+    }
+    if (open >= 0) {
+      Contact& c = events_[static_cast<std::size_t>(open)];
+      c.impulse_W += sum.impulse;
+      c.end_time = t;
+      ++c.steps;
+    }
+    open_pairs_.push_back(p);
+    sum.points = 0;
+  }
+}
+
+}  // namespace flatflight::sim
