@@ -1,6 +1,7 @@
 #include "flatflight/sim/contact.hpp"
 
 #include <Eigen/LU>
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -197,10 +198,13 @@ struct ContactSystem::Row {
   Vector3d n = Vector3d::UnitZ(), r_a = Vector3d::Zero(), r_b = Vector3d::Zero();
   Matrix3d K = Matrix3d::Zero(), K_inverse = Matrix3d::Zero();
   double nKn = 0.0;
-  double u_n = 0.0;  // normal velocity before the step's impulses
+  Vector3d u_before = Vector3d::Zero();  // relative velocity before the step's impulses
+  double u_n = 0.0;                      // its normal part
+  double target = 0.0;                   // Newton's target for the normal velocity
   double restitution = 0.0, friction = 0.0;
   Vector3d lambda = Vector3d::Zero();  // N s on b
   double push = 0.0;                   // position correction along n (m, weighted)
+  bool bouncing = false;               // restitution acted: the rebound clears the overlap
 };
 
 struct ContactSystem::PairSum {
@@ -293,12 +297,13 @@ void ContactSystem::step(double t, std::span<model::State* const> states) {
   log(t);
 }
 
-void ContactSystem::add_point(const ContactPoint& cp, std::size_t pair_start) {
-  // Capsules that share an end report the same point: keep the deepest of them.
-  const double same = 1e-9 * std::max(cp.depth, 1e-6);
+void ContactSystem::add_point(const ContactPoint& cp, std::size_t pair_start, double merge) {
+  // Capsules that share an end report the same point, and neighbouring capsules (a ring's
+  // segments) points a fraction of their radius apart with nearly the same normal: one
+  // contact, the deepest of them. Near-duplicate constraints would also stall the sweeps.
   for (std::size_t k = pair_start; k < points_.size(); ++k) {
     ContactPoint& q = points_[k];
-    if ((q.point_W - cp.point_W).norm() <= same + 1e-12 && q.normal_W.dot(cp.normal_W) > 0.999) {
+    if ((q.point_W - cp.point_W).norm() <= merge && q.normal_W.dot(cp.normal_W) > 0.9) {
       if (cp.depth > q.depth) q = cp;
       return;
     }
@@ -335,8 +340,9 @@ void ContactSystem::detect(std::span<model::State* const> states) {
         cp.point_W = Vector3d(c.x(), c.y(), h);
         cp.normal_W = Vector3d::UnitZ();
         cp.depth = depth;
-        add_point(cp, start);
+        add_point(cp, start, 1e-9 * body.shape.bounding_radius);
       }
+      reduce(start);
     }
   }
   if (!world_.vehicle_contact) return;
@@ -385,11 +391,69 @@ void ContactSystem::detect(std::span<model::State* const> states) {
           cp.depth = radii - dist;
           cp.point_W =
               0.5 * ((c.on_p + ca.radius * cp.normal_W) + (c.on_q - cb.radius * cp.normal_W));
-          add_point(cp, start);
+          add_point(cp, start, 0.5 * std::min(ca.radius, cb.radius));
         }
       }
+      reduce(start);
     }
   }
+}
+
+// A pair touching at many points (a vehicle lying on the ground: every arm and ring end)
+// keeps four that span the contact patch: the deepest, the farthest from it, the one making
+// the largest triangle with those, and the one adding most area to it. Load then spreads to
+// the patch's edges, as it does on a real frame, rather than onto whichever point the sweeps
+// visit first: a point under the centre of mass would carry all of it and friction could
+// not stop the vehicle spinning on it.
+void ContactSystem::reduce(std::size_t start) {
+  const std::size_t count = points_.size() - start;
+  if (count <= 4) return;
+  const ContactPoint* p = &points_[start];
+  Vector3d n = Vector3d::Zero();
+  for (std::size_t k = 0; k < count; ++k) n += p[k].normal_W;
+  n.normalize();
+  auto argmax = [&](auto&& score) {
+    std::size_t best = 0;
+    double best_score = -1e300;
+    for (std::size_t k = 0; k < count; ++k) {
+      const double v = score(p[k]);
+      if (v > best_score) best_score = v, best = k;
+    }
+    return std::pair{best, best_score};
+  };
+  auto area = [&](const Vector3d& a, const Vector3d& b, const Vector3d& x) {
+    return n.dot((b - a).cross(x - a));  // twice the signed area seen along n
+  };
+  std::size_t keep[4];
+  std::size_t kept = 1;
+  keep[0] = argmax([](const ContactPoint& q) { return q.depth; }).first;
+  const Vector3d x1 = p[keep[0]].point_W;
+  const auto [k2, far] = argmax([&](const ContactPoint& q) {
+    const Vector3d d = q.point_W - x1;
+    return (d - n.dot(d) * n).squaredNorm();
+  });
+  const double scale = std::sqrt(std::max(far, 0.0));
+  if (scale > 1e-9) {
+    keep[kept++] = k2;
+    const Vector3d x2 = p[k2].point_W;
+    const auto [k3, a3] =
+        argmax([&](const ContactPoint& q) { return std::abs(area(x1, x2, q.point_W)); });
+    if (a3 > 1e-9 * scale * scale) {
+      keep[kept++] = k3;
+      const Vector3d x3 = p[k3].point_W;
+      const double side = area(x1, x2, x3) > 0.0 ? 1.0 : -1.0;  // the triangle's orientation
+      const auto [k4, a4] = argmax([&](const ContactPoint& q) {
+        const Vector3d& x = q.point_W;
+        return std::max(
+            {-side * area(x1, x2, x), -side * area(x2, x3, x), -side * area(x3, x1, x)});
+      });
+      if (a4 > 1e-9 * scale * scale) keep[kept++] = k4;
+    }
+  }
+  ContactPoint chosen[4];
+  for (std::size_t k = 0; k < kept; ++k) chosen[k] = p[keep[k]];
+  points_.resize(start + kept);
+  for (std::size_t k = 0; k < kept; ++k) points_[start + k] = chosen[k];
 }
 
 namespace {
@@ -449,6 +513,7 @@ void ContactSystem::solve(std::span<model::State* const> states) {
     }
     row.K_inverse = row.K.inverse();
     row.nKn = row.n.dot(row.K * row.n);
+    row.u_before = u;
     row.u_n = u.dot(row.n);
     rows_.push_back(row);
   }
@@ -467,7 +532,7 @@ void ContactSystem::solve(std::span<model::State* const> states) {
       const Body& b = bodies_[static_cast<std::size_t>(i)];
       after += kinetic_energy(b.mass, b.inertia, m.R, m.v, m.w);
     }
-    return after > energy_before * (1.0 + 1e-12) + 1e-300;
+    return after > energy_before * (1.0 + 1e-10) + 1e-300;
   };
   auto restart = [&]() {
     for (int i : involved_) {
@@ -477,15 +542,19 @@ void ContactSystem::solve(std::span<model::State* const> states) {
     }
     for (Row& row : rows_) row.lambda.setZero();
   };
-  bool limit = !sweep(1.0, true);
+  auto solve_with = [&](double friction_scale, bool elastic) {
+    const bool settled = sweep(friction_scale, elastic);
+    return polish(friction_scale) || settled;
+  };
+  bool limit = !solve_with(1.0, true);
   if (energy_gained()) {
     ++summary_.friction_fallbacks;
     restart();
-    limit = !sweep(0.0, true);
+    limit = !solve_with(0.0, true);
     if (energy_gained()) {
       ++summary_.inelastic_fallbacks;
       restart();
-      limit = !sweep(0.0, false);
+      limit = !solve_with(0.0, false);
     }
   }
   if (limit) ++summary_.iteration_limits;
@@ -502,6 +571,8 @@ void ContactSystem::solve(std::span<model::State* const> states) {
 // Returns false when the sweeps ran out before the impulses settled.
 bool ContactSystem::sweep(double friction_scale, bool elastic) {
   const double threshold = restitution_threshold_;
+  double previous_ratio = 1.0;
+  int stalled = 0;
   for (int iteration = 0; iteration < world_.solver.max_iterations; ++iteration) {
     double largest_change = 0.0, largest = 0.0;
     for (Row& row : rows_) {
@@ -516,6 +587,8 @@ bool ContactSystem::sweep(double friction_scale, bool elastic) {
       const double target = row.u_n > 0.0                       ? -row.u_n
                             : (elastic && row.u_n < -threshold) ? -row.restitution * row.u_n
                                                                 : 0.0;
+      row.bouncing = target > 0.0;
+      row.target = target;
       Vector3d lambda = Vector3d::Zero();
       if (u0_n < target) {
         const double mu = friction_scale * row.friction;
@@ -525,15 +598,12 @@ bool ContactSystem::sweep(double friction_scale, bool elastic) {
         if (stick_n > 0.0 && stick_t.norm() <= mu * stick_n) {
           lambda = stick;
         } else {
-          // Slide: friction opposes u0's tangential part (or, with none, the sticking impulse
-          // gives the direction).
-          const Vector3d slip = u0 - u0_n * row.n;
-          Vector3d d = Vector3d::Zero();
-          if (slip.norm() > 1e-12 + 1e-9 * u0.norm()) {
-            d = -slip.normalized();
-          } else if (stick_t.norm() > 0.0) {
-            d = stick_t.normalized();
-          }
+          // Slide: mu lambda_n along the sticking impulse's tangential direction, which opposes
+          // the slip where normal and tangential responses do not couple (a ball) and makes
+          // the slide meet the stick continuously at the cone's edge.
+          const double stick_t_norm = stick_t.norm();
+          const Vector3d d =
+              stick_t_norm > 0.0 ? Vector3d(stick_t / stick_t_norm) : Vector3d(Vector3d::Zero());
           const Vector3d direction = row.n + mu * d;
           const double den = row.n.dot(row.K * direction);
           // Where friction would make the normal response vanish (den <= 0), no impulse
@@ -556,6 +626,170 @@ bool ContactSystem::sweep(double friction_scale, bool elastic) {
       largest = std::max(largest, lambda.norm());
     }
     if (largest_change <= world_.solver.tolerance * largest) return true;
+    // A point touching without closing while it slips has two solutions (no impulse, or a
+    // sticking one), and the sweeps can cycle between them at a level far below any physical
+    // effect; past 1e-6 a change that no longer shrinks ends them.
+    const double ratio = largest_change / largest;
+    stalled = ratio < 1e-6 && ratio > 0.98 * previous_ratio ? stalled + 1 : 0;
+    if (stalled >= 4) return true;
+    previous_ratio = ratio;
+  }
+  return false;
+}
+
+// The sweeps converge linearly, slowly where two points constrain nearly the same motion.
+// With few points their answer is made exact by an active-set solve that starts from the
+// state the sweeps gave each point: free; sticking (u = target n); or sliding (lambda = j D,
+// D = n + mu t for the tangential direction t of its impulse, normal velocity at target).
+// Each round solves the linear system of those states directly and repairs the worst
+// inconsistency (a pulling impulse frees its point, a sticking impulse outside its cone
+// slides, a free point closing faster than its target takes part). The result is kept only
+// when consistent; else the sweeps' answer stands.
+bool ContactSystem::polish(double friction_scale) {
+  constexpr int kMaxUnknowns = 3 * kPolishPoints;
+  const int rows = static_cast<int>(rows_.size());
+  if (rows > kPolishPoints) return false;
+  enum State { kFree, kSliding, kSticking };
+  State state[kPolishPoints];
+  Vector3d direction[kPolishPoints];
+  auto slide_along = [&](int k, const Vector3d& lambda) {
+    const Row& row = rows_[static_cast<std::size_t>(k)];
+    const double mu = friction_scale * row.friction;
+    const Vector3d t = lambda - lambda.dot(row.n) * row.n;
+    direction[k] = row.n + (t.norm() > 0.0 ? Vector3d(mu * t.normalized()) : Vector3d::Zero());
+    state[k] = kSliding;
+  };
+  bool any = false;
+  for (int k = 0; k < rows; ++k) {
+    const Row& row = rows_[static_cast<std::size_t>(k)];
+    const double lambda_n = row.lambda.dot(row.n);
+    const double mu = friction_scale * row.friction;
+    if (!(lambda_n > 0.0)) {
+      state[k] = kFree;
+    } else if ((row.lambda - lambda_n * row.n).norm() < mu * lambda_n * (1.0 - 1e-9)) {
+      state[k] = kSticking;
+    } else {
+      slide_along(k, row.lambda);
+    }
+    any = any || state[k] != kFree;
+  }
+  if (!any) return false;
+  // W: the change of row k's relative velocity per unit impulse of row j.
+  auto coupling = [&](const Row& rk, const Row& rj) {
+    Matrix3d W = Matrix3d::Zero();
+    const int body_k[2] = {rk.a, rk.b}, body_j[2] = {rj.a, rj.b};
+    const Vector3d* r_k[2] = {&rk.r_a, &rk.r_b};
+    const Vector3d* r_j[2] = {&rj.r_a, &rj.r_b};
+    for (int p = 0; p < 2; ++p) {
+      for (int q = 0; q < 2; ++q) {
+        if (body_k[p] == kGround || body_k[p] != body_j[q]) continue;
+        const Motion& m = motion_[static_cast<std::size_t>(body_k[p])];
+        const double sign = p == q ? 1.0 : -1.0;  // +1 on b, -1 on a, for each row
+        W += sign * (m.inverse_mass * Matrix3d::Identity() -
+                     math::hat(*r_k[p]) * m.inertia_inverse_W * math::hat(*r_j[q]));
+      }
+    }
+    return W;
+  };
+  Matrix3d W[kPolishPoints][kPolishPoints];
+  for (int k = 0; k < rows; ++k) {
+    for (int j = 0; j < rows; ++j) {
+      W[k][j] = coupling(rows_[static_cast<std::size_t>(k)], rows_[static_cast<std::size_t>(j)]);
+    }
+  }
+  using Matrix =
+      Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxUnknowns, kMaxUnknowns>;
+  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxUnknowns, 1>;
+  using Pick = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, 3, 3>;
+  Vector3d lambda[kPolishPoints];
+  for (int round = 0; round < 3 * rows; ++round) {
+    int offset[kPolishPoints] = {}, count[kPolishPoints] = {};
+    int unknowns = 0;
+    for (int k = 0; k < rows; ++k) {
+      offset[k] = unknowns;
+      count[k] = state[k] == kSticking ? 3 : state[k] == kSliding ? 1 : 0;
+      unknowns += count[k];
+    }
+    Matrix A = Matrix::Zero(unknowns, unknowns);
+    Vector b(unknowns);
+    for (int k = 0; k < rows; ++k) {
+      if (count[k] == 0) continue;
+      const Row& rk = rows_[static_cast<std::size_t>(k)];
+      // Sticking: u_k = target n (three equations); sliding: n . u_k = target (one).
+      const Pick pick = count[k] == 3 ? Pick(Matrix3d::Identity()) : Pick(rk.n.transpose());
+      b.segment(offset[k], count[k]) = pick * (rk.target * rk.n - rk.u_before);
+      for (int j = 0; j < rows; ++j) {
+        if (count[j] == 3) A.block(offset[k], offset[j], count[k], 3) = pick * W[k][j];
+        if (count[j] == 1)
+          A.block(offset[k], offset[j], count[k], 1) = pick * (W[k][j] * direction[j]);
+      }
+    }
+    Vector x = Vector::Zero(unknowns);
+    if (unknowns > 0) {
+      const Eigen::CompleteOrthogonalDecomposition<Matrix> decomposition(A);
+      x = decomposition.solve(b);
+      if (!x.allFinite() || (A * x - b).norm() > 1e-9 * b.norm()) return false;
+    }
+    // The worst inconsistency, if any.
+    int worst = -1;
+    double worst_amount = 0.0;
+    for (int k = 0; k < rows; ++k) {
+      const Row& row = rows_[static_cast<std::size_t>(k)];
+      lambda[k] = count[k] == 0   ? Vector3d(Vector3d::Zero())
+                  : count[k] == 3 ? Vector3d(x.segment<3>(offset[k]))
+                                  : Vector3d(x[offset[k]] * direction[k]);
+      const double lambda_n = lambda[k].dot(row.n);
+      const double scale = 1e-12 * lambda[k].norm();
+      double amount = 0.0;
+      if (count[k] > 0 && lambda_n < -scale) {
+        amount = -lambda_n / row.nKn;  // in velocity units, like the others
+      } else if (count[k] == 3) {
+        const double excess =
+            (lambda[k] - lambda_n * row.n).norm() - friction_scale * row.friction * lambda_n;
+        if (excess > 1e-9 * lambda_n) amount = excess / row.nKn;
+      }
+      if (amount > worst_amount) worst_amount = amount, worst = k;
+    }
+    for (int k = 0; k < rows; ++k) {
+      if (count[k] != 0) continue;
+      const Row& rk = rows_[static_cast<std::size_t>(k)];
+      Vector3d u = rk.u_before;
+      for (int j = 0; j < rows; ++j) u += W[k][j] * lambda[j];
+      const double closing = rk.target - u.dot(rk.n);
+      if (closing > 1e-9 * rk.u_before.norm() && closing > worst_amount) {
+        worst_amount = closing;
+        worst = k;
+      }
+    }
+    if (worst < 0) {
+      for (int i : involved_) {
+        Motion& m = motion_[static_cast<std::size_t>(i)];
+        m.v = m.v_before;
+        m.w = m.w_before;
+      }
+      for (int k = 0; k < rows; ++k) {
+        Row& row = rows_[static_cast<std::size_t>(k)];
+        row.lambda = lambda[k];
+        Motion& mb = motion_[static_cast<std::size_t>(row.b)];
+        mb.v += mb.inverse_mass * row.lambda;
+        mb.w += mb.inertia_inverse_W * row.r_b.cross(row.lambda);
+        if (row.a != kGround) {
+          Motion& ma = motion_[static_cast<std::size_t>(row.a)];
+          ma.v -= ma.inverse_mass * row.lambda;
+          ma.w -= ma.inertia_inverse_W * row.r_a.cross(row.lambda);
+        }
+      }
+      return true;
+    }
+    const Row& row = rows_[static_cast<std::size_t>(worst)];
+    if (state[worst] == kFree) {
+      state[worst] = friction_scale * row.friction > 0.0 ? kSticking : kSliding;
+      direction[worst] = row.n;
+    } else if (lambda[worst].dot(row.n) < 0.0) {
+      state[worst] = kFree;
+    } else {
+      slide_along(worst, lambda[worst]);
+    }
   }
   return false;
 }
@@ -568,13 +802,16 @@ void ContactSystem::correct(std::span<model::State* const> states) {
   bool any = false;
   for (std::size_t k = 0; k < rows_.size(); ++k) {
     rows_[k].push = 0.0;
-    any = any || points_[k].depth > slop;
+    any = any || (points_[k].depth > slop && !rows_[k].bouncing);
   }
   if (!any) return;
   const int sweeps = std::min(world_.solver.max_iterations, 30);
   for (int iteration = 0; iteration < sweeps; ++iteration) {
     for (std::size_t k = 0; k < rows_.size(); ++k) {
       Row& row = rows_[k];
+      // Lifting a body out of the overlap of a bounce would add potential energy that its
+      // rebound (at e times its closing speed) then keeps: an elastic ball would climb.
+      if (row.bouncing) continue;
       const double goal = beta * std::max(0.0, points_[k].depth - slop);
       Motion& mb = motion_[static_cast<std::size_t>(row.b)];
       Motion* ma = row.a == kGround ? nullptr : &motion_[static_cast<std::size_t>(row.a)];

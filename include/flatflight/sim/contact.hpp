@@ -200,9 +200,12 @@ class ContactSystem {
   struct PairSum;
 
   void detect(std::span<model::State* const> states);
-  void add_point(const ContactPoint& point, std::size_t pair_start);
+  void add_point(const ContactPoint& point, std::size_t pair_start, double merge);
+  void reduce(std::size_t pair_start);
   void solve(std::span<model::State* const> states);
   bool sweep(double friction_scale, bool elastic);
+  bool polish(double friction_scale);
+  static constexpr int kPolishPoints = 8;
   void correct(std::span<model::State* const> states);
   void log(double t);
   std::size_t pair_index(int a, int b) const;
