@@ -303,6 +303,7 @@ TEST(Pico, ClosedLoopReturnsToHover) {
   o.duration = 5.0;
   o.physics_dt = 1e-4;
   o.log_rate = 0.0;
+  o.ground.mode = sim::GroundMode::kOff;  // its hover at the origin lies half below z = 0
   const sim::Result r = sim::simulate(agents, o);
   ASSERT_FALSE(r.diverged) << r.message;
   EXPECT_LT(r.final_states[0].position.norm(), 1e-3);

@@ -70,6 +70,33 @@ TEST(Ground, ABallReboundsToESquaredOfItsDropHeight) {
   EXPECT_NEAR(res.contacts[1].relative_speed, e * first.relative_speed, 2 * v.gravity() * dt);
 }
 
+TEST(Ground, AnElasticBallKeepsBouncingToItsDropHeight) {
+  // e = 1: each rebound reaches the drop height again, to within a step's motion, and never
+  // climbs above it (lifting it out of the overlap at a bounce would pump energy in).
+  const model::Vehicle v = model::preset("crazyflie");
+  const double r = 0.02, H = 0.3, dt = 1e-4;
+  std::vector<sim::Agent> agents{falling(v, Vector3d(0, 0, H + r))};
+  sim::Options o;
+  o.duration = 2.5;
+  o.physics_dt = dt;
+  o.log_rate = 1.0 / dt;
+  o.shapes = {sim::make_shape({{Vector3d::Zero(), Vector3d::Zero(), r}})};
+  o.ground.restitution = 1.0;
+  const sim::Result res = sim::simulate(agents, o);
+  ASSERT_GE(res.contacts.size(), 5u);
+  const double strike = std::sqrt(2.0 * v.gravity() * H);
+  for (std::size_t k = 0; k + 1 < res.contacts.size(); ++k) {
+    double apex = 0.0;
+    for (const sim::LogSample& s : res.logs[0].samples) {
+      if (s.t > res.contacts[k].end_time && s.t < res.contacts[k + 1].time) {
+        apex = std::max(apex, s.state.position.z() - r);
+      }
+    }
+    EXPECT_LE(apex, H + 1e-9) << "bounce " << k;
+    EXPECT_GT(apex, H - 2 * strike * dt) << "bounce " << k;
+  }
+}
+
 TEST(Ground, ADroppedVehicleComesToRestOnItWithoutGainingEnergy) {
   const model::Vehicle v = model::preset("crazyflie");
   const Matrix3d R = math::exp_so3(Vector3d(0.4, -0.3, 0.2));
