@@ -74,7 +74,7 @@ TEST(Ground, AnElasticBallKeepsBouncingToItsDropHeight) {
   // e = 1: each rebound reaches the drop height again, to within a step's motion, and never
   // climbs above it (lifting it out of the overlap at a bounce would pump energy in).
   const model::Vehicle v = model::preset("crazyflie");
-  const double r = 0.02, H = 0.3, dt = 1e-4;
+  const double r = 0.02, H = 0.3, dt = 5e-4;
   std::vector<sim::Agent> agents{falling(v, Vector3d(0, 0, H + r))};
   sim::Options o;
   o.duration = 2.5;
@@ -141,6 +141,21 @@ TEST(Ground, ADroppedVehicleComesToRestOnItWithoutGainingEnergy) {
       EXPECT_LT((log[k].state.position - end.position).norm(), 1e-8);
     }
   }
+}
+
+TEST(Ground, FrictionStopsAVehicleSpinningFlatOnIt) {
+  // Set down level, spinning about b3: its weight rests on the patch's corners (the rings),
+  // whose friction brakes the spin at about mu m g r / J_zz, r ~ 5 cm: in milliseconds.
+  const model::Vehicle v = model::preset("crazyflie");
+  std::vector<sim::Agent> agents{falling(v, Vector3d(0, 0, 0.5 * v.params().body_height),
+                                         Matrix3d::Identity(), Vector3d::Zero(),
+                                         Vector3d(0, 0, 2.0))};
+  sim::Options o;
+  o.duration = 0.1;
+  o.ground.friction = 0.5;
+  const sim::Result res = sim::simulate(agents, o);
+  EXPECT_LT(res.final_states[0].omega_B.norm(), 1e-6);
+  EXPECT_LT(res.final_states[0].velocity.norm(), 1e-6);
 }
 
 TEST(Ground, AVehicleRestingOnItTakesOffAndLeavesIt) {
