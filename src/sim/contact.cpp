@@ -400,8 +400,9 @@ void ContactSystem::detect(std::span<model::State* const> states) {
 }
 
 // A pair touching at many points (a vehicle lying on the ground: every arm and ring end)
-// keeps four that span the contact patch: the deepest, the farthest from it, the one making
-// the largest triangle with those, and the one adding most area to it. Load then spreads to
+// keeps four that span the contact patch: the deepest (of equally deep ones, the farthest
+// from the patch's middle), the farthest from it, the one making the largest triangle with
+// those, and the one adding most area to it. Load then spreads to
 // the patch's edges, as it does on a real frame, rather than onto whichever point the sweeps
 // visit first: a point under the centre of mass would carry all of it and friction could
 // not stop the vehicle spinning on it.
@@ -426,7 +427,12 @@ void ContactSystem::reduce(std::size_t start) {
   };
   std::size_t keep[4];
   std::size_t kept = 1;
-  keep[0] = argmax([](const ContactPoint& q) { return q.depth; }).first;
+  // Among equally deep points (a level frame) the one farthest from the patch's middle.
+  Vector3d middle = Vector3d::Zero();
+  for (std::size_t k = 0; k < count; ++k) middle += p[k].point_W / static_cast<double>(count);
+  keep[0] = argmax([&](const ContactPoint& q) {
+              return q.depth + 1e-9 * (q.point_W - middle).norm();  // 1 nm per metre
+            }).first;
   const Vector3d x1 = p[keep[0]].point_W;
   const auto [k2, far] = argmax([&](const ContactPoint& q) {
     const Vector3d d = q.point_W - x1;

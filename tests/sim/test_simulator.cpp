@@ -1,9 +1,8 @@
-#include "flatflight/sim/simulator.hpp"
-
 #include <gtest/gtest.h>
 
 #include "flatflight/error.hpp"
 #include "flatflight/model/presets.hpp"
+#include "flatflight/sim/simulator.hpp"
 
 using namespace flatflight;
 using Eigen::Vector3d;
@@ -29,7 +28,8 @@ TEST(Simulator, HoldsTheCommandBetweenControlStepsAndLogsAtItsRate) {
   o.log_rate = 10.0;
   const sim::Result r = sim::simulate(agents, o);
   ASSERT_EQ(calls.size(), 51u);  // t = 0, 0.02, ..., 1.0
-  for (std::size_t i = 0; i < calls.size(); ++i) EXPECT_NEAR(calls[i], 0.02 * static_cast<double>(i), 1e-12);
+  for (std::size_t i = 0; i < calls.size(); ++i)
+    EXPECT_NEAR(calls[i], 0.02 * static_cast<double>(i), 1e-12);
   ASSERT_EQ(r.logs[0].samples.size(), 11u);
   EXPECT_NEAR(r.logs[0].samples.back().t, 1.0, 1e-12);
   EXPECT_FALSE(r.diverged);
@@ -102,8 +102,7 @@ TEST(Simulator, RejectsAControlPeriodThatIsNotAWholeNumberOfSteps) {
 
 TEST(Simulator, ImpulsesAndCollisionsConserveMomentum) {
   const model::Vehicle v = model::preset("crazyflie");
-  std::vector<sim::Agent> agents{hovering(v, Vector3d(0, 0, 1)),
-                                 hovering(v, Vector3d(0.5, 0, 1))};
+  std::vector<sim::Agent> agents{hovering(v, Vector3d(0, 0, 1)), hovering(v, Vector3d(0.5, 0, 1))};
   sim::Options o;
   o.duration = 0.5;
   o.physics_dt = 1e-4;
@@ -115,7 +114,7 @@ TEST(Simulator, ImpulsesAndCollisionsConserveMomentum) {
   ASSERT_EQ(r.contacts.size(), 1u);
   EXPECT_NEAR(r.contacts[0].relative_speed, 2.0, 1e-9);
   const Vector3d va = r.final_states[0].velocity, vb = r.final_states[1].velocity;
-  EXPECT_NEAR(va.x() + vb.x(), 0.0, 1e-12);     // momentum
+  EXPECT_NEAR(va.x() + vb.x(), 0.0, 1e-12);       // momentum
   EXPECT_NEAR(vb.x() - va.x(), 0.5 * 2.0, 1e-9);  // restitution
 }
 
