@@ -220,7 +220,7 @@ ContactSystem::~ContactSystem() = default;
 
 ContactSystem::ContactSystem(std::vector<ContactBody> bodies, const ContactWorld& world, double dt,
                              double gravity, long max_steps)
-    : world_(world), dt_(dt) {
+    : world_(world) {
   validate(world.vehicles, "");
   validate(world.ground_material, "ground.");
   validate(world.solver);

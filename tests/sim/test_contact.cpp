@@ -88,19 +88,42 @@ void place_touching(const sim::CollisionShape& a, const model::State& sa,
   sb.position = sa.position + lo * direction;
 }
 
-Matrix3d random_rotation(std::mt19937& rng) {
-  std::normal_distribution<double> g(0.0, 1.0);
-  return math::exp_so3(Vector3d(g(rng), g(rng), g(rng)));
-}
+// Random numbers drawn in a fixed order: function arguments are evaluated in an unspecified
+// order, so Vector3d(g(rng), g(rng), g(rng)) would differ between compilers.
+class Random {
+ public:
+  explicit Random(unsigned seed) : rng_(seed) {}
+  double normal() { return std::normal_distribution<double>(0.0, 1.0)(rng_); }
+  double uniform() { return std::uniform_real_distribution<double>(-1.0, 1.0)(rng_); }
+  Vector3d normal3() {
+    const double x = normal(), y = normal(), z = normal();  // in order: comma-separated
+    return Vector3d(x, y, z);                               // declarators are sequenced
+  }
+  Vector3d uniform3() {
+    const double x = uniform(), y = uniform(), z = uniform();
+    return Vector3d(x, y, z);
+  }
+  Matrix3d rotation(double scale = 1.0) { return math::exp_so3(scale * normal3()); }
+  // A random motion: velocity, attitude (rotation vector scaled by `turn`), body rates scaled
+  // by `spin`.
+  model::State moving(const Vector3d& p, double spin, double turn = 1.0) {
+    const Vector3d v = normal3();
+    const Matrix3d R = rotation(turn);
+    const Vector3d w = spin * normal3();
+    return at(p, v, R, w);
+  }
+
+ private:
+  std::mt19937 rng_;
+};
 
 }  // namespace
 
 TEST(SegmentDistance, MatchesADenseSearchOnRandomAndParallelSegments) {
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Random random(7);
   for (int trial = 0; trial < 300; ++trial) {
-    Vector3d p0(u(rng), u(rng), u(rng)), p1(u(rng), u(rng), u(rng));
-    Vector3d q0(u(rng), u(rng), u(rng)), q1(u(rng), u(rng), u(rng));
+    Vector3d p0 = random.uniform3(), p1 = random.uniform3();
+    Vector3d q0 = random.uniform3(), q1 = random.uniform3();
     if (trial % 5 == 1) q1 = q0 + 0.7 * (p1 - p0);                // parallel
     if (trial % 5 == 2) q1 = q0;                                  // a point
     if (trial % 5 == 3) p1 = p0 + 1e-3 * (q1 - q0).normalized();  // a short one
@@ -200,9 +223,7 @@ TEST(ContactImpulse, HeadOnSpheresFollowNewtonsLawAndLoseTheAnalyticEnergy) {
 
 TEST(ContactImpulse, RandomVehicleCollisionsConserveMomentumAndNeverGainEnergy) {
   const model::Vehicle cf = model::preset("crazyflie"), hb = model::preset("hummingbird");
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  std::normal_distribution<double> g(0.0, 1.0);
+  Random random(11);
   int collided = 0, several = 0;
   long fallbacks = 0;
   for (int trial = 0; trial < 400; ++trial) {
@@ -211,18 +232,18 @@ TEST(ContactImpulse, RandomVehicleCollisionsConserveMomentumAndNeverGainEnergy) 
         sim::contact_body(cf, sim::collision_shape(cf.params())),
         mixed ? sim::contact_body(hb, sim::collision_shape(hb.params()))
               : sim::contact_body(cf, sim::collision_shape(cf.params()))};
-    std::vector<model::State> s{
-        at(Vector3d(0.3, -0.2, 1.0), Vector3d(g(rng), g(rng), g(rng)), random_rotation(rng),
-           Vector3d(10 * g(rng), 10 * g(rng), 10 * g(rng))),
-        at(Vector3d::Zero(), Vector3d(g(rng), g(rng), g(rng)), random_rotation(rng),
-           Vector3d(10 * g(rng), 10 * g(rng), 10 * g(rng)))};
-    const Vector3d direction = Vector3d(g(rng), g(rng), g(rng)).normalized();
+    // Every third pair nearly level, so that arms and rings lie side by side.
+    const double turn = trial % 3 == 0 ? 0.05 : 1.0;
+    std::vector<model::State> s{random.moving(Vector3d(0.3, -0.2, 1.0), 10.0, turn)};
+    s.push_back(random.moving(Vector3d::Zero(), 10.0, turn));
+    const Vector3d direction = random.normal3().normalized();
     place_touching(bodies[0].shape, s[0], bodies[1].shape, s[1], direction,
-                   1e-3 * std::abs(u(rng)));
+                   1e-3 * std::abs(random.uniform()));
     // Closing along the line of centres, so most of them collide.
     s[1].velocity -= 2.0 * direction;
     sim::ContactWorld world;
-    world.vehicles = {std::abs(u(rng)), 1.5 * std::abs(u(rng))};
+    const double e = std::abs(random.uniform()), mu = 1.5 * std::abs(random.uniform());
+    world.vehicles = {e, mu};
     world.solver.correction = 0.0;
     const Invariants before = invariants(bodies, s);
     sim::ContactSystem contacts(bodies, world, 5e-4, 9.81);
@@ -248,18 +269,14 @@ TEST(ContactImpulse, RandomVehicleCollisionsConserveMomentumAndNeverGainEnergy) 
 
 TEST(ContactImpulse, ElasticFrictionlessVehicleCollisionsConserveEnergy) {
   const model::Vehicle cf = model::preset("crazyflie");
-  std::mt19937 rng(5);
-  std::normal_distribution<double> g(0.0, 1.0);
+  Random random(5);
   int collided = 0;
   for (int trial = 0; trial < 200; ++trial) {
     std::vector<sim::ContactBody> bodies(2,
                                          sim::contact_body(cf, sim::collision_shape(cf.params())));
-    std::vector<model::State> s{
-        at(Vector3d::Zero(), Vector3d(g(rng), g(rng), g(rng)), random_rotation(rng),
-           Vector3d(5 * g(rng), 5 * g(rng), 5 * g(rng))),
-        at(Vector3d::Zero(), Vector3d(g(rng), g(rng), g(rng)), random_rotation(rng),
-           Vector3d(5 * g(rng), 5 * g(rng), 5 * g(rng)))};
-    const Vector3d direction = Vector3d(g(rng), g(rng), g(rng)).normalized();
+    std::vector<model::State> s{random.moving(Vector3d::Zero(), 5.0)};
+    s.push_back(random.moving(Vector3d::Zero(), 5.0));
+    const Vector3d direction = random.normal3().normalized();
     place_touching(bodies[0].shape, s[0], bodies[1].shape, s[1], direction, 5e-4);
     s[1].velocity -= 2.0 * direction;
     const Invariants before = invariants(bodies, s);
@@ -278,14 +295,14 @@ TEST(ContactImpulse, ElasticFrictionlessVehicleCollisionsConserveEnergy) {
 TEST(ContactImpulse, MirrorImageCollisionGivesMirrorImageResults) {
   const model::Vehicle cf = model::preset("crazyflie");
   const Matrix3d M = Eigen::Vector3d(-1, 1, 1).asDiagonal();  // the plane x = 0
-  std::mt19937 rng(3);
-  std::normal_distribution<double> g(0.0, 1.0);
+  Random random(3);
   for (int trial = 0; trial < 20; ++trial) {
     std::vector<sim::ContactBody> bodies(2,
                                          sim::contact_body(cf, sim::collision_shape(cf.params())));
-    const Matrix3d Ra = math::exp_so3(0.3 * Vector3d(g(rng), g(rng), g(rng)));
-    const Vector3d pa(-0.062, 0.01 * g(rng), 1.0 + 0.01 * g(rng)), va(1.0, 0.1 * g(rng), 0.0);
-    const Vector3d wa_W(g(rng), g(rng), g(rng));
+    const Matrix3d Ra = math::exp_so3(0.3 * random.normal3());
+    const Vector3d offset = 0.01 * random.normal3();
+    const Vector3d pa(-0.062, offset.y(), 1.0 + offset.z()), va(1.0, 10 * offset.x(), 0.0);
+    const Vector3d wa_W = random.normal3();
     // The image: positions and velocities reflected, R -> M R M, and the angular velocity
     // (a pseudo-vector) -M w.
     std::vector<model::State> s{

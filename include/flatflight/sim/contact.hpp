@@ -212,7 +212,7 @@ class ContactSystem {
 
   std::vector<Body> bodies_;
   ContactWorld world_;
-  double dt_ = 0.0, restitution_threshold_ = 0.0;
+  double restitution_threshold_ = 0.0;
   std::vector<std::vector<Capsule>> world_capsules_;
   std::vector<char> transformed_;
   std::vector<ContactPoint> points_;
