@@ -301,7 +301,7 @@ void ContactSystem::add_point(const ContactPoint& cp, std::size_t pair_start, do
   // Capsules that share an end report the same point, and neighbouring capsules (a ring's
   // segments) points a fraction of their radius apart with nearly the same normal: one
   // contact, the deepest of them. Near-duplicate constraints would also stall the sweeps.
-  for (std::size_t k = pair_start; k < points_.size(); ++k) {
+  for (std::size_t k = pair_start; merge >= 0.0 && k < points_.size(); ++k) {
     ContactPoint& q = points_[k];
     if ((q.point_W - cp.point_W).norm() <= merge && q.normal_W.dot(cp.normal_W) > 0.9) {
       if (cp.depth > q.depth) q = cp;
@@ -340,7 +340,7 @@ void ContactSystem::detect(std::span<model::State* const> states) {
         cp.point_W = Vector3d(c.x(), c.y(), h);
         cp.normal_W = Vector3d::UnitZ();
         cp.depth = depth;
-        add_point(cp, start, 1e-9 * body.shape.bounding_radius);
+        add_point(cp, start, -1.0);  // end spheres are distinct: nothing to merge
       }
       reduce(start);
     }

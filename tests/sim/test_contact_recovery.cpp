@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "flatflight/control/geometric.hpp"
+#include "flatflight/control/hover.hpp"
 #include "flatflight/math/so3.hpp"
 #include "flatflight/model/presets.hpp"
 #include "flatflight/sim/simulator.hpp"
@@ -19,9 +20,10 @@ namespace {
 struct Encounter {
   double restitution = 0.5;
   double friction = 0.3;
-  double height_offset = 0.01;  // m, B above A
-  double lateral_offset = 0.0;  // m, B beside A (y)
-  double yaw_b = 0.0;           // rad, B's heading
+  double height_offset = 0.01;    // m, B above A
+  double lateral_offset = 0.0;    // m, B beside A (y)
+  double yaw_b = 0.0;             // rad, B's heading
+  bool hover_controller = false;  // the linearised hover controller instead of the geometric
 };
 
 struct Outcome {
@@ -47,6 +49,8 @@ constexpr double kDuration = 4.0;
 Outcome collide(const Encounter& setup) {
   const model::Vehicle cf = model::preset("crazyflie");
   const control::GeometricController geometric(cf);
+  const control::HoverController hover(cf);
+  const bool linear = setup.hover_controller;
   const double reach = 2.0 * cf.params().radius;
   const double t_switch = (2.0 * kStart - reach) / (2.0 * kSpeed) + 0.02;
   struct Side {
@@ -69,15 +73,17 @@ Outcome collide(const Encounter& setup) {
     model::State s = model::hover_state(cf, side.start);
     s.velocity = side.velocity;
     s.R_WB = math::exp_so3(Vector3d(0, 0, side.yaw));
-    agents.push_back(sim::Agent{cf,
-                                s,
-                                [geometric, reference](double t, const model::State& state) {
-                                  return geometric.compute(state, reference(t));
-                                },
-                                500.0,
-                                {},
-                                {},
-                                {}});
+    agents.push_back(
+        sim::Agent{cf,
+                   s,
+                   [geometric, hover, linear, reference](double t, const model::State& state) {
+                     return linear ? hover.compute(state, reference(t))
+                                   : geometric.compute(state, reference(t));
+                   },
+                   500.0,
+                   {},
+                   {},
+                   {}});
   }
   sim::Options o;
   o.duration = kDuration;
@@ -182,4 +188,21 @@ TEST(CollisionRecovery, RecoversAcrossRestitutionAndFriction) {
       EXPECT_LT(o.final_error, 5e-3) << "e " << e << " mu " << mu;
     }
   }
+}
+
+TEST(CollisionRecovery, TheHoverControllerLosesWhatTheGeometricOneRecovers) {
+  // Frictionless, e = 0.5: the impact flips both vehicles past 170 degrees. The geometric
+  // controller rights them; the small-angle hover law does not (docs/simulation.md).
+  Encounter s;
+  s.friction = 0.0;
+  s.lateral_offset = 0.02;
+  s.yaw_b = M_PI / 4;
+  const Outcome geometric = collide(s);
+  s.hover_controller = true;
+  const Outcome hover = collide(s);
+  print("geometric", s, geometric);
+  print("hover", s, hover);
+  EXPECT_GT(geometric.max_tilt, 170.0);
+  EXPECT_LT(geometric.final_error, 2e-3);
+  EXPECT_GT(hover.final_error, 1.0);
 }
