@@ -549,8 +549,9 @@ void ContactSystem::solve(std::span<model::State* const> states) {
     for (Row& row : rows_) row.lambda.setZero();
   };
   auto solve_with = [&](double friction_scale, bool elastic) {
-    const bool settled = sweep(friction_scale, elastic);
-    return polish(friction_scale) || settled;
+    // Sweeps that converged stand; stalled or cut short ones are polished where they can be.
+    const Sweeps sweeps = sweep(friction_scale, elastic);
+    return sweeps == Sweeps::kConverged || polish(friction_scale) || sweeps == Sweeps::kStalled;
   };
   bool limit = !solve_with(1.0, true);
   if (energy_gained()) {
@@ -574,8 +575,7 @@ void ContactSystem::solve(std::span<model::State* const> states) {
 }
 
 // Projected block Gauss-Seidel [Cat05]; each block is the one-point solution (contact.hpp).
-// Returns false when the sweeps ran out before the impulses settled.
-bool ContactSystem::sweep(double friction_scale, bool elastic) {
+ContactSystem::Sweeps ContactSystem::sweep(double friction_scale, bool elastic) {
   const double threshold = restitution_threshold_;
   double previous_ratio = 1.0;
   int stalled = 0;
@@ -631,16 +631,16 @@ bool ContactSystem::sweep(double friction_scale, bool elastic) {
       largest_change = std::max(largest_change, change.norm());
       largest = std::max(largest, lambda.norm());
     }
-    if (largest_change <= world_.solver.tolerance * largest) return true;
+    if (largest_change <= world_.solver.tolerance * largest) return Sweeps::kConverged;
     // A point touching without closing while it slips has two solutions (no impulse, or a
     // sticking one), and the sweeps can cycle between them at a level far below any physical
     // effect; past 1e-6 a change that no longer shrinks ends them.
     const double ratio = largest_change / largest;
     stalled = ratio < 1e-6 && ratio > 0.98 * previous_ratio ? stalled + 1 : 0;
-    if (stalled >= 4) return true;
+    if (stalled >= 4) return Sweeps::kStalled;
     previous_ratio = ratio;
   }
-  return false;
+  return Sweeps::kCutShort;
 }
 
 // The sweeps converge linearly, slowly where two points constrain nearly the same motion.

@@ -203,7 +203,8 @@ class ContactSystem {
   void add_point(const ContactPoint& point, std::size_t pair_start, double merge);
   void reduce(std::size_t pair_start);
   void solve(std::span<model::State* const> states);
-  bool sweep(double friction_scale, bool elastic);
+  enum class Sweeps { kConverged, kStalled, kCutShort };
+  Sweeps sweep(double friction_scale, bool elastic);
   bool polish(double friction_scale);
   static constexpr int kPolishPoints = 8;
   void correct(std::span<model::State* const> states);
