@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "../support/timed_law.hpp"
 #include "flatflight/math/so3.hpp"
 #include "flatflight/model/presets.hpp"
 #include "flatflight/sim/simulator.hpp"
@@ -28,7 +29,7 @@ sim::Agent falling(const model::Vehicle& v, const Vector3d& p,
   s.velocity = v0;
   s.omega_B = omega_B;
   s.rotor_speeds = stopped(v);
-  return sim::Agent{v, s, sim::hold_rotor_speeds(s.rotor_speeds), 500.0, {}, {}, {}};
+  return sim::open_loop_agent(v, s, s.rotor_speeds);
 }
 
 double mechanical_energy(const model::Vehicle& v, const model::State& s) {
@@ -163,9 +164,9 @@ TEST(Ground, AVehicleRestingOnItTakesOffAndLeavesIt) {
   const double h = v.params().body_height;
   std::vector<sim::Agent> agents{falling(v, Vector3d(0.2, 0.1, 0.5 * h))};
   const model::RotorVector climb = v.hover_rotor_speeds() * std::sqrt(1.3);
-  agents[0].control = [&](double t, const model::State&) {
+  agents[0].controller = flatflight::testing::TimedLaw{[&](double t, const model::State&) {
     return model::Command::speeds(t < 0.5 ? stopped(v) : climb);
-  };
+  }};
   sim::Options o;
   o.duration = 1.5;
   o.physics_dt = 5e-4;
@@ -201,7 +202,7 @@ TEST(Ground, OnByDefaultOnlyWhenEveryVehicleStartsAboveIt) {
     const model::State s = model::hover_state(v, p);
     model::RotorVector w = s.rotor_speeds;
     w[0] *= 0.999;  // drifts and tilts a little
-    std::vector<sim::Agent> agents{sim::Agent{v, s, sim::hold_rotor_speeds(w), 500.0, {}, {}, {}}};
+    std::vector<sim::Agent> agents{sim::open_loop_agent(v, s, w)};
     sim::Options o;
     o.duration = 0.5;
     o.ground.mode = mode;

@@ -67,23 +67,15 @@ Outcome collide(const Encounter& setup) {
     auto reference = [side, t_switch](double t) {
       if (t >= t_switch) return control::Reference::hover(side.station, side.yaw);
       control::Reference r = control::Reference::hover(side.start + side.velocity * t, side.yaw);
-      r.velocity = side.velocity;
+      r.flat.velocity = side.velocity;
       return r;
     };
     model::State s = model::hover_state(cf, side.start);
     s.velocity = side.velocity;
     s.R_WB = math::exp_so3(Vector3d(0, 0, side.yaw));
-    agents.push_back(
-        sim::Agent{cf,
-                   s,
-                   [geometric, hover, linear, reference](double t, const model::State& state) {
-                     return linear ? hover.compute(state, reference(t))
-                                   : geometric.compute(state, reference(t));
-                   },
-                   500.0,
-                   {},
-                   {},
-                   {}});
+    control::AnyController controller =
+        linear ? control::AnyController(hover) : control::AnyController(geometric);
+    agents.push_back(sim::Agent{cf, s, controller, reference, 500.0, {}, {}, {}, {}});
   }
   sim::Options o;
   o.duration = kDuration;

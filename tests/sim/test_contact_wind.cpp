@@ -18,7 +18,7 @@ namespace {
 // Level, rotors at hover speed: thrust cancels gravity, so only the air moves it sideways.
 std::vector<sim::Agent> open_loop_hover(const model::Vehicle& v) {
   const model::State s = model::hover_state(v, Vector3d(0, 0, 1));
-  return {sim::Agent{v, s, sim::hold_rotor_speeds(s.rotor_speeds), 500.0, {}, {}, {}}};
+  return {sim::open_loop_agent(v, s, s.rotor_speeds)};
 }
 
 sim::Options still_air(double duration) {
@@ -80,16 +80,16 @@ TEST(Wind, TheGeometricControllerHoldsItsAnalyticOffsetInASteadyWind) {
   const Vector3d target(0, 0, 1), w(3.0, 1.0, 0.0);
   const double k = 0.02;
   model::State s0 = model::hover_state(v, target);
-  std::vector<sim::Agent> agents{sim::Agent{v,
-                                            s0,
-                                            [&](double, const model::State& s) {
-                                              return geometric.compute(
-                                                  s, control::Reference::hover(target));
-                                            },
-                                            500.0,
-                                            {},
-                                            {},
-                                            {}}};
+  std::vector<sim::Agent> agents{
+      sim::Agent{v,
+                 s0,
+                 geometric,
+                 [&](double) { return control::Reference::hover(target); },
+                 500.0,
+                 {},
+                 {},
+                 {},
+                 {}}};
   sim::Options o = still_air(14.0);
   o.wind.velocity_W = w;
   o.wind.drag.linear = k;
