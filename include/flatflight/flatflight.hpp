@@ -51,6 +51,8 @@
 #include "flatflight/planning/waypoint_problem.hpp"
 #include "flatflight/planning/window.hpp"
 #include "flatflight/planning/world.hpp"
+#include "flatflight/sim/contact.hpp"
+#include "flatflight/sim/environment.hpp"
 #include "flatflight/sim/flight.hpp"
 #include "flatflight/sim/monte_carlo.hpp"
 #include "flatflight/sim/simulator.hpp"

@@ -2,7 +2,9 @@
 // conservation laws and the analytic one-point solutions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "flatflight/error.hpp"
@@ -226,6 +228,7 @@ TEST(ContactImpulse, RandomVehicleCollisionsConserveMomentumAndNeverGainEnergy) 
   Random random(11);
   int collided = 0, several = 0;
   long fallbacks = 0;
+  double worst_linear = 0.0, worst_angular = 0.0, worst_energy = 0.0;  // relative
   for (int trial = 0; trial < 400; ++trial) {
     const bool mixed = trial % 2 == 1;
     std::vector<sim::ContactBody> bodies{
@@ -260,11 +263,17 @@ TEST(ContactImpulse, RandomVehicleCollisionsConserveMomentumAndNeverGainEnergy) 
     const double l_scale = before.angular.norm() + after.angular.norm();
     EXPECT_LT((after.angular - before.angular).norm(), 1e-12 * l_scale) << trial;
     EXPECT_LE(after.energy, before.energy * (1 + 1e-10)) << trial;
+    worst_linear = std::max(worst_linear, (after.linear - before.linear).norm() / p_scale);
+    worst_angular = std::max(worst_angular, (after.angular - before.angular).norm() / l_scale);
+    worst_energy = std::max(worst_energy, after.energy / before.energy - 1.0);
   }
   EXPECT_GT(collided, 300);
   EXPECT_GT(several, 15);
-  std::printf("random vehicle pairs: %d collided (%d at several points), %ld friction fallbacks\n",
-              collided, several, fallbacks);
+  std::printf(
+      "random vehicle pairs: %d collided (%d at several points), %ld friction fallbacks; "
+      "largest relative change of linear momentum %.1e, angular momentum %.1e, largest energy "
+      "gain %.1e\n",
+      collided, several, fallbacks, worst_linear, worst_angular, worst_energy);
 }
 
 TEST(ContactImpulse, ElasticFrictionlessVehicleCollisionsConserveEnergy) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "../support/timed_law.hpp"
 #include "flatflight/math/so3.hpp"
@@ -67,6 +68,12 @@ TEST(Ground, ABallReboundsToESquaredOfItsDropHeight) {
   }
   // The rebound reaches e^2 H, to within a step of motion at the strike speed.
   EXPECT_NEAR(apex - r, e * e * H, strike * dt);
+  const double speed_ratio = res.contacts[1].relative_speed / first.relative_speed;
+  std::printf(
+      "rebound %.5f m of %.5f m = %.5f e^2 H; strike %.4f m/s, sqrt(2 g H) %.4f m/s; kinetic "
+      "energy at the second strike over the first %.5f = %.5f e^2\n",
+      apex - r, H, (apex - r) / (e * e * H), first.relative_speed, strike,
+      speed_ratio * speed_ratio, speed_ratio * speed_ratio / (e * e));
   // The second strike: the rebound speed e times the first.
   EXPECT_NEAR(res.contacts[1].relative_speed, e * first.relative_speed, 2 * v.gravity() * dt);
 }

@@ -20,6 +20,7 @@ namespace {
 struct Encounter {
   double restitution = 0.5;
   double friction = 0.3;
+  double altitude = 1.0;          // m, of the encounter above the ground
   double height_offset = 0.01;    // m, B above A
   double lateral_offset = 0.0;    // m, B beside A (y)
   double yaw_b = 0.0;             // rad, B's heading
@@ -37,6 +38,8 @@ struct Outcome {
                                 // position error < 2 cm for good
   double final_error = 1e9;     // m, to the station, at the end
   int events = 0;               // vehicle-vehicle contact events
+  int ground_events = 0;        // contact events with the ground
+  double lowest = 1e9;          // m, the lowest centre height after the impact
 };
 
 constexpr double kStart = 0.2;     // m, each starts this far from the middle ...
@@ -58,10 +61,12 @@ Outcome collide(const Encounter& setup) {
     double yaw;
   };
   const Side sides[2] = {
-      {Vector3d(-kStart, -0.5 * setup.lateral_offset, 1.0 - 0.5 * setup.height_offset),
-       Vector3d(kSpeed, 0, 0), Vector3d(-kStation, -0.5 * setup.lateral_offset, 1.0), 0.0},
-      {Vector3d(kStart, 0.5 * setup.lateral_offset, 1.0 + 0.5 * setup.height_offset),
-       Vector3d(-kSpeed, 0, 0), Vector3d(kStation, 0.5 * setup.lateral_offset, 1.0), setup.yaw_b}};
+      {Vector3d(-kStart, -0.5 * setup.lateral_offset, setup.altitude - 0.5 * setup.height_offset),
+       Vector3d(kSpeed, 0, 0), Vector3d(-kStation, -0.5 * setup.lateral_offset, setup.altitude),
+       0.0},
+      {Vector3d(kStart, 0.5 * setup.lateral_offset, setup.altitude + 0.5 * setup.height_offset),
+       Vector3d(-kSpeed, 0, 0), Vector3d(kStation, 0.5 * setup.lateral_offset, setup.altitude),
+       setup.yaw_b}};
   std::vector<sim::Agent> agents;
   for (const Side& side : sides) {
     auto reference = [side, t_switch](double t) {
@@ -87,7 +92,10 @@ Outcome collide(const Encounter& setup) {
   Outcome out;
   out.diverged = r.diverged;
   for (const sim::Contact& c : r.contacts) {
-    if (c.a == sim::kGround) continue;
+    if (c.a == sim::kGround) {
+      ++out.ground_events;
+      continue;
+    }
     if (!out.collided) {
       out.impact_time = c.time;
       out.relative_speed = c.relative_speed;
@@ -113,6 +121,7 @@ Outcome collide(const Encounter& setup) {
       const double error = (s.state.position - sides[i].station).norm();
       out.max_tilt = std::max(out.max_tilt, tilt);
       out.max_rate = std::max(out.max_rate, rate);
+      out.lowest = std::min(out.lowest, s.state.position.z());
       if (tilt > 2.0 || rate > 1.0 || error > 0.02) last_bad = std::max(last_bad, s.t);
     }
     out.final_error =
@@ -127,9 +136,22 @@ void print(const char* what, const Encounter& s, const Outcome& o) {
   std::printf(
       "%-14s e %.1f mu %.1f dz %3.1f cm dy %3.1f cm: hit at %.4f s, %.3f m/s normal, %d "
       "event(s); kick %5.1f rad/s, max tilt %5.1f deg, max |omega| %5.1f rad/s, recovered "
-      "%.2f s after, final error %.1e m\n",
+      "%.2f s after, final error %.1e m; lowest %.3f m, %d ground event(s)\n",
       what, s.restitution, s.friction, 100 * s.height_offset, 100 * s.lateral_offset, o.impact_time,
-      o.relative_speed, o.events, o.kick, o.max_tilt, o.max_rate, o.recovery, o.final_error);
+      o.relative_speed, o.events, o.kick, o.max_tilt, o.max_rate, o.recovery, o.final_error,
+      o.lowest, o.ground_events);
+}
+
+// The experiment: B 1 cm higher, 2 cm aside and turned 45 degrees, so that a propeller ring
+// strikes an arm and a ring on a slant.
+Encounter slanted(double restitution = 0.5, double friction = 0.3, double altitude = 1.0) {
+  Encounter s;
+  s.altitude = altitude;
+  s.restitution = restitution;
+  s.friction = friction;
+  s.lateral_offset = 0.02;
+  s.yaw_b = M_PI / 4;
+  return s;
 }
 
 }  // namespace
@@ -147,11 +169,7 @@ TEST(CollisionRecovery, HeadOnAtTheSameHeightIsAPureBounce) {
 }
 
 TEST(CollisionRecovery, TwoCrazyfliesAt2MetresPerSecondAreKickedAndRecoverToHover) {
-  // B 1 cm higher, 2 cm aside and turned 45 degrees: a propeller ring strikes an arm and
-  // a ring on a slant.
-  Encounter s;
-  s.lateral_offset = 0.02;
-  s.yaw_b = M_PI / 4;
+  const Encounter s = slanted();
   const Outcome o = collide(s);
   print("the experiment", s, o);
   ASSERT_TRUE(o.collided);
@@ -160,41 +178,50 @@ TEST(CollisionRecovery, TwoCrazyfliesAt2MetresPerSecondAreKickedAndRecoverToHove
   EXPECT_LE(o.relative_speed, 2.0 + 1e-9);
   EXPECT_GT(o.kick, 10.0);  // kicked in attitude ...
   EXPECT_GT(o.max_tilt, 20.0);
-  EXPECT_LT(o.recovery, 3.0);  // ... and back at hover
+  EXPECT_LT(o.recovery, 3.0);  // ... and back at hover, in the air
   EXPECT_LT(o.final_error, 2e-3);
+  EXPECT_EQ(o.ground_events, 0);
 }
 
+// In free air (5 m up, the ground out of reach for all that recover). Frictionless with
+// e >= 0.5 the impact flips the pair past 120 degrees and spins them: they fall more than 3 m
+// and have not recovered within the run (docs/simulation.md); printed, not asserted.
 TEST(CollisionRecovery, RecoversAcrossRestitutionAndFriction) {
   for (double e : {0.0, 0.5, 0.9}) {
     for (double mu : {0.0, 0.3, 0.8}) {
-      Encounter s;
-      s.restitution = e;
-      s.friction = mu;
-      s.lateral_offset = 0.02;
-      s.yaw_b = M_PI / 4;
+      const Encounter s = slanted(e, mu, 5.0);
       const Outcome o = collide(s);
       print("sweep", s, o);
       ASSERT_TRUE(o.collided);
       EXPECT_FALSE(o.diverged);
-      EXPECT_LT(o.recovery, 3.5) << "e " << e << " mu " << mu;
-      EXPECT_LT(o.final_error, 5e-3) << "e " << e << " mu " << mu;
+      if (mu == 0.0 && e >= 0.5) continue;
+      EXPECT_LT(o.recovery, 3.0) << "e " << e << " mu " << mu;
+      EXPECT_LT(o.final_error, 2e-3) << "e " << e << " mu " << mu;
+      EXPECT_EQ(o.ground_events, 0) << "e " << e << " mu " << mu;
     }
   }
 }
 
 TEST(CollisionRecovery, TheHoverControllerLosesWhatTheGeometricOneRecovers) {
-  // Frictionless, e = 0.5: the impact flips both vehicles past 170 degrees. The geometric
-  // controller rights them; the small-angle hover law does not (docs/simulation.md).
-  Encounter s;
-  s.friction = 0.0;
-  s.lateral_offset = 0.02;
-  s.yaw_b = M_PI / 4;
-  const Outcome geometric = collide(s);
+  // The experiment under the linearised hover controller: tilted 72 degrees, it is lost.
+  Encounter s = slanted();
   s.hover_controller = true;
-  const Outcome hover = collide(s);
-  print("geometric", s, geometric);
-  print("hover", s, hover);
-  EXPECT_GT(geometric.max_tilt, 170.0);
-  EXPECT_LT(geometric.final_error, 2e-3);
-  EXPECT_GT(hover.final_error, 1.0);
+  const Outcome lost = collide(s);
+  print("hover", s, lost);
+  EXPECT_GT(lost.final_error, 1.0);
+  // In free air it recovers only where friction keeps the tilt small (mu = 0.8).
+  for (double e : {0.0, 0.5, 0.9}) {
+    for (double mu : {0.0, 0.3, 0.8}) {
+      s = slanted(e, mu, 5.0);
+      s.hover_controller = true;
+      const Outcome o = collide(s);
+      print("hover sweep", s, o);
+      ASSERT_TRUE(o.collided);
+      if (mu > 0.5) {
+        EXPECT_LT(o.final_error, 2e-3) << "e " << e << " mu " << mu;
+      } else {
+        EXPECT_GT(o.final_error, 0.1) << "e " << e << " mu " << mu;
+      }
+    }
+  }
 }
