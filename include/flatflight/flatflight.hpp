@@ -56,6 +56,8 @@
 #include "flatflight/planning/world.hpp"
 #include "flatflight/sim/batch.hpp"
 #include "flatflight/sim/batch_shard.hpp"
+#include "flatflight/sim/contact.hpp"
+#include "flatflight/sim/environment.hpp"
 #include "flatflight/sim/flight.hpp"
 #include "flatflight/sim/monte_carlo.hpp"
 #include "flatflight/sim/simulator.hpp"
