@@ -38,6 +38,14 @@ SwitchCondition SwitchCondition::speed_below(double speed) {
   return c;
 }
 
+SwitchCondition SwitchCondition::plane_crossed(const Vector3d& point, const Vector3d& normal) {
+  SwitchCondition c;
+  c.kind = Kind::kPlaneCrossed;
+  c.position = point;
+  c.normal = normal;
+  return c;
+}
+
 bool condition_holds(const SwitchCondition& c, double t_phase, const model::State& s,
                      const char** reason) {
   using Kind = SwitchCondition::Kind;
@@ -65,6 +73,10 @@ bool condition_holds(const SwitchCondition& c, double t_phase, const model::Stat
     case Kind::kSpeedBelow:
       holds = s.velocity.norm() <= c.speed;
       why = "speed below";
+      break;
+    case Kind::kPlaneCrossed:
+      holds = (s.position - c.position).dot(c.normal) >= 0.0;
+      why = "plane crossed";
       break;
   }
   if (!holds && t_phase >= c.timeout) {

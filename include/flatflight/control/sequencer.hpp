@@ -31,6 +31,7 @@ struct SwitchCondition {
     kAttitudeReached,  // angle(R_target^T R) <= tolerance (rad)
     kSpeedAbove,       // |v| >= speed
     kSpeedBelow,       // |v| <= speed
+    kPlaneCrossed,     // (p - position) . normal >= 0: past the plane (a window's)
   };
   Kind kind = Kind::kNever;
   double duration = 0.0;                 // s
@@ -38,6 +39,7 @@ struct SwitchCondition {
   Matrix3d attitude = Matrix3d::Identity();
   double tolerance = 0.0;  // m or rad
   double speed = 0.0;      // m/s
+  Vector3d normal = Vector3d::UnitX();  // kPlaneCrossed: the side to reach
   // A phase also ends after this long whatever its condition (a safety net); inf: never.
   double timeout = std::numeric_limits<double>::infinity();
 
@@ -46,6 +48,7 @@ struct SwitchCondition {
   static SwitchCondition attitude_reached(const Matrix3d& R, double tolerance);
   static SwitchCondition speed_above(double speed);
   static SwitchCondition speed_below(double speed);
+  static SwitchCondition plane_crossed(const Vector3d& point, const Vector3d& normal);
 };
 
 struct Phase {
