@@ -14,5 +14,6 @@ int cmd_plan(const Arguments& args);   // minimum-snap planning through waypoint
 int cmd_basin(const Arguments& args);  // Monte Carlo basin of attraction
 int cmd_fly(const Arguments& args);    // plan, check and fly a trajectory (the main job)
 int cmd_report(const Arguments& args); // report.html from a run's outputs
+int cmd_run(const Arguments& args);    // fly a scenario file and check its criteria
 
 }  // namespace flatflight::cli

@@ -18,6 +18,7 @@ struct Subcommand {
 
 constexpr Subcommand kSubcommands[] = {
     {"fly", flatflight::cli::cmd_fly, "plan, check and fly a trajectory through waypoints"},
+    {"run", flatflight::cli::cmd_run, "fly a scenario file and check its pass criteria"},
     {"sim", flatflight::cli::cmd_sim, "simulate a vehicle (open loop, or a scenario)"},
     {"flat", flatflight::cli::cmd_flat, "sample a trajectory through the flatness map"},
     {"plan", flatflight::cli::cmd_plan, "plan a minimum-snap trajectory through waypoints"},

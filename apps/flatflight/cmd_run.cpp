@@ -1,0 +1,132 @@
+// flatflight run: fly a scenario file (docs/scenarios.md) and check its pass criteria. The
+// work is the library's (io::read_scenario, sim::run_scenario, io::write_run); this file
+// parses the options, shows progress on a terminal, prints the figures and maps the result to
+// the exit code: 0 every criterion passed, 3 the run was written but a criterion failed (as
+// fly's 3: outputs written, the run did not meet its limits), 1 bad input or a diverged run
+// (outputs kept up to then), 2 usage.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <string>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "flatflight/io/run_files.hpp"
+#include "flatflight/io/scenario_file.hpp"
+#include "flatflight/sim/scenario.hpp"
+#include "report_hooks.hpp"
+
+namespace flatflight::cli {
+namespace {
+
+const std::vector<OptionSpec> kSpecs = {
+    {"out", true, "--out DIR             output folder (created; files replaced atomically)"},
+    {"quiet", false, "--quiet               no progress bar"},
+};
+
+std::string g(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof(buf), "%.4g", v);
+  return buf;
+}
+
+// A bar on stderr when it is a terminal, once the run has taken a second.
+class Progress {
+ public:
+  explicit Progress(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO)) {}
+  void operator()(double fraction) {
+    if (!enabled_) return;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (elapsed < 1.0 && fraction < 1.0) return;
+    const int width = 40, filled = static_cast<int>(fraction * width);
+    std::fprintf(stderr, "\r[%s%s] %3d%%", std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                 std::string(static_cast<std::size_t>(width - filled), ' ').c_str(),
+                 static_cast<int>(fraction * 100.0 + 0.5));
+    shown_ = true;
+    if (fraction >= 1.0) std::fprintf(stderr, "\n");
+  }
+  bool shown() const { return shown_; }
+
+ private:
+  bool enabled_;
+  bool shown_ = false;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+}  // namespace
+
+int cmd_run(const Arguments& argv) {
+  const Args args(argv, kSpecs);
+  if (args.help_requested()) {
+    std::printf("%s", format_help("flatflight run SCENARIO --out DIR [options]",
+                                  "Flies a scenario file (vehicles, controllers or sequenced "
+                                  "phases, the world, criteria; docs/scenarios.md) and checks "
+                                  "its pass criteria. Writes DIR/vehicles/NAME.csv, "
+                                  "DIR/summary.json, DIR/world.json and DIR/report.html. Exit 0 "
+                                  "when every criterion passed, 3 when one failed.",
+                                  kSpecs)
+                          .c_str());
+    return 0;
+  }
+  if (args.positionals().size() != 1) throw UsageError("expected one SCENARIO file (see --help)");
+  const std::filesystem::path out_dir = args.string("out");
+  const sim::Scenario scenario = io::read_scenario(args.positionals()[0]);
+  Progress progress(!args.has("quiet"));
+  sim::ScenarioRunOptions options;
+  options.progress = [&progress](double f) { progress(f); };
+  const sim::ScenarioResult result = sim::run_scenario(scenario, options);
+  io::write_run(out_dir, scenario, result);
+
+  std::printf("scenario %s: %zu vehicle%s, %s s\n", scenario.name.c_str(),
+              scenario.vehicles.size(), scenario.vehicles.size() == 1 ? "" : "s",
+              g(scenario.settings.duration).c_str());
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  for (const sim::VehicleOutcome& v : result.vehicles) {
+    const sim::VehicleMetrics& m = v.metrics;
+    std::printf("  %s: RMS position error %s m (t = %s..%s s), max %s m, max tilt %s deg, max "
+                "speed %s m/s, saturated %s s, %s\n",
+                v.name.c_str(), g(m.rms_position_error).c_str(), g(m.tracking_start).c_str(),
+                g(m.tracking_end).c_str(), g(m.max_position_error).c_str(),
+                g(m.max_tilt * kDeg).c_str(), g(m.max_speed).c_str(), g(m.saturation_time).c_str(),
+                m.recovered ? ("recovered at t = " + g(m.recovery_time) + " s").c_str()
+                            : "not recovered");
+    if (m.min_window_clearance) {
+      std::printf("    window clearance (box to frame, every physics step): %s m at t = %s s\n",
+                  g(*m.min_window_clearance).c_str(), g(m.min_window_clearance_time).c_str());
+    }
+    if (m.min_obstacle_clearance) {
+      std::printf("    obstacle clearance (sphere, every physics step): %s m at t = %s s\n",
+                  g(*m.min_obstacle_clearance).c_str(), g(m.min_obstacle_clearance_time).c_str());
+    }
+    if (v.phases.size() > 1) {
+      std::printf("    phases:");
+      for (const sim::PhaseRecord& p : v.phases)
+        std::printf(" %s %s-%s s%s", p.name.c_str(), g(p.start).c_str(), g(p.end).c_str(),
+                    p.reason.empty() ? "" : (" (" + p.reason + ")").c_str());
+      std::printf("\n");
+    }
+  }
+  for (const sim::CriterionResult& c : result.criteria) {
+    std::printf("  [%s] %s: %s\n", c.passed ? "pass" : "FAIL", c.name.c_str(),
+                c.defined ? g(c.value).c_str() : "not measured");
+  }
+  std::printf("outputs: %s/{vehicles/*.csv, summary.json, world.json}\n", out_dir.string().c_str());
+  const int report = write_run_report("run", out_dir);
+  if (result.simulation.diverged) {
+    std::fprintf(stderr, "flatflight run: error: %s (outputs kept up to then)\n",
+                 result.simulation.message.c_str());
+    return 1;
+  }
+  if (!result.passed) {
+    std::fprintf(stderr, "flatflight run: error: criterion failed: %s\n", result.failure.c_str());
+    return 3;
+  }
+  std::printf("pass: every criterion met\n");
+  return report;
+}
+
+}  // namespace flatflight::cli

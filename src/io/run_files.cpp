@@ -1,0 +1,239 @@
+#include "flatflight/io/run_files.hpp"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "flatflight/error.hpp"
+#include "flatflight/io/atomic_file.hpp"
+#include "flatflight/io/log_csv.hpp"
+
+namespace flatflight::io {
+namespace {
+
+using nlohmann::json;
+
+// Refuses a non-finite number anywhere in `j` (a summary never holds nan or null for one).
+void require_finite_json(const json& j, const std::string& path) {
+  if (j.is_number_float() && !std::isfinite(j.get<double>())) {
+    throw InputError(path, "is not a finite number");
+  }
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it) require_finite_json(*it, path + "." + it.key());
+  }
+  if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i)
+      require_finite_json(j[i], path + "[" + std::to_string(i) + "]");
+  }
+}
+
+json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+const char* series_of(sim::Metric m) {
+  switch (m) {
+    case sim::Metric::kRmsPositionError:
+    case sim::Metric::kMaxPositionError:
+    case sim::Metric::kFinalPositionError: return "position_error";
+    case sim::Metric::kMaxTilt: return "tilt";
+    case sim::Metric::kMaxBodyRate: return "body_rate";
+    case sim::Metric::kMaxSpeed: return "speed";
+    default: return "";
+  }
+}
+
+json metrics_json(const sim::VehicleMetrics& m) {
+  json j = {
+      {"rms_position_error_m", m.rms_position_error},
+      {"tracking_start_s", m.tracking_start},
+      {"tracking_end_s", m.tracking_end},
+      {"max_position_error_m", m.max_position_error},
+      {"max_position_error_time_s", m.max_position_error_time},
+      {"final_position_error_m", m.final_position_error},
+      {"max_tilt_rad", m.max_tilt},
+      {"max_body_rate_radps", m.max_body_rate},
+      {"max_speed_mps", m.max_speed},
+      {"saturation_time_s", m.saturation_time},
+      {"min_tracking_margin", m.min_tracking_margin},
+      {"basin_guaranteed_fraction", m.basin_guaranteed_fraction},
+      {"min_altitude_m", m.min_altitude},
+  };
+  if (m.recovered) j["recovery_time_s"] = m.recovery_time;
+  if (m.min_window_clearance) {
+    j["min_window_clearance_m"] = *m.min_window_clearance;
+    j["min_window_clearance_time_s"] = m.min_window_clearance_time;
+  }
+  if (m.min_obstacle_clearance) {
+    j["min_obstacle_clearance_m"] = *m.min_obstacle_clearance;
+    j["min_obstacle_clearance_time_s"] = m.min_obstacle_clearance_time;
+  }
+  return j;
+}
+
+json plan_json(const planning::Plan& p) {
+  json j = {{"duration_s", p.trajectory.total_duration()},
+            {"pieces", p.trajectory.piece_count()},
+            {"feasible", p.feasible},
+            {"clearance_required_m", p.clearance_required},
+            {"clearance_lower_m", p.clearance.lower},
+            {"clearance_upper_m", p.clearance.upper}};
+  if (p.window) {
+    j["window_time_s"] = p.window_time;
+    j["window_speed_mps"] = p.window->speed;
+    j["window_roll_rad"] = p.window->roll;
+    j["window_tilt_rad"] = p.window->tilt;
+    j["window_thrust_n"] = p.window->thrust;
+    j["window_predicted_clearance_m"] = p.window->predicted_clearance;
+    j["window_clearance_lower_m"] = p.window_clearance.lower;
+  }
+  return j;
+}
+
+}  // namespace
+
+std::string run_log_name(const std::string& vehicle) {
+  std::string s = vehicle;
+  for (char& c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '-' || c == '_';
+    if (!ok) c = '_';
+  }
+  return "vehicles/" + s + ".csv";
+}
+
+std::string run_summary_json(const sim::Scenario& sc, const sim::ScenarioResult& r) {
+  json criteria = json::array();
+  for (const sim::CriterionResult& c : r.criteria) {
+    const sim::Criterion& k = c.criterion;
+    json j = {{"name", c.name},
+              {"vehicle", sc.vehicles[static_cast<std::size_t>(k.vehicle)].name},
+              {"metric", sim::to_string(k.metric)},
+              {"passed", c.passed}};
+    j["value"] = c.defined ? json(c.value) : json("not measured");
+    const std::string unit = k.ratio_to >= 0 ? "" : sim::metric_unit(k.metric);
+    if (!unit.empty()) j["unit"] = unit;
+    if (k.max) j["max"] = *k.max;
+    if (k.min) j["min"] = *k.min;
+    j["limit"] = k.max ? *k.max : *k.min;
+    j["comparison"] = k.max ? "<=" : ">=";
+    if (k.ratio_to >= 0) {
+      j["ratio_to"] = sc.vehicles[static_cast<std::size_t>(k.ratio_to)].name;
+    } else if (*series_of(k.metric) != '\0') {
+      j["series"] = series_of(k.metric);
+    }
+    if (!c.passed) j["reason"] = c.reason;
+    criteria.push_back(j);
+  }
+  json vehicles = json::array(), phases = json::array();
+  for (std::size_t i = 0; i < r.vehicles.size(); ++i) {
+    const sim::VehicleOutcome& v = r.vehicles[i];
+    const sim::VehicleSpec& spec = sc.vehicles[i];
+    json ph = json::array();
+    for (const sim::PhaseRecord& p : v.phases) {
+      json item = {{"name", p.name}, {"start", p.start}, {"end", p.end}};
+      if (!p.reason.empty()) item["ended_by"] = p.reason;
+      ph.push_back(item);
+      json shared = item;
+      shared["vehicle"] = v.name;
+      phases.push_back(shared);
+    }
+    json j = {{"name", v.name},
+              {"preset", spec.preset},
+              {"log", run_log_name(v.name)},
+              {"controller", spec.phases.empty() ? sim::to_string(spec.controller.type) : "phases"},
+              {"recovered", v.metrics.recovered},
+              {"metrics", metrics_json(v.metrics)},
+              {"phases", ph}};
+    if (v.plan) j["plan"] = plan_json(*v.plan);
+    vehicles.push_back(j);
+  }
+  json contacts = json::array();
+  for (const sim::Collision& c : r.simulation.collisions) {
+    contacts.push_back({{"time", c.time},
+                        {"vehicles", json::array({sc.vehicles[static_cast<std::size_t>(c.a)].name,
+                                                  sc.vehicles[static_cast<std::size_t>(c.b)].name})},
+                        {"relative_speed", c.relative_speed}});
+  }
+  json s = {{"format", "flatflight-run-summary"},
+            {"version", 1},
+            {"kind", "run"},
+            {"scenario", sc.name},
+            {"title", sc.name},
+            {"description", sc.description},
+            {"source", sc.source},
+            {"passed", r.passed},
+            {"duration_s", sc.settings.duration},
+            {"physics_dt_s", sc.settings.physics_dt},
+            {"log_rate_hz", sc.settings.log_rate},
+            {"seed", sc.settings.seed},
+            {"diverged", r.simulation.diverged},
+            {"criteria", criteria},
+            {"vehicles", vehicles},
+            {"phases", phases},
+            {"contacts", contacts}};
+  if (r.simulation.diverged) s["message"] = r.simulation.message;
+  if (!r.failure.empty()) s["failure"] = r.failure;
+  require_finite_json(s, "summary");
+  return s.dump(2) + "\n";
+}
+
+std::string run_world_json(const sim::Scenario& sc) {
+  json w = json::object();
+  if (sc.world.obstacles) {
+    const planning::World& world = *sc.world.obstacles;
+    w["bounds"] = {{"min", vec(world.bounds.min)}, {"max", vec(world.bounds.max)}};
+    json boxes = json::array(), polytopes = json::array();
+    for (std::size_t k = 0; k < world.obstacles.size(); ++k) {
+      const std::string name = "obstacles[" + std::to_string(k) + "]";
+      if (const auto* b = std::get_if<planning::AlignedBox>(&world.obstacles[k])) {
+        boxes.push_back({{"name", name}, {"min", vec(b->min)}, {"max", vec(b->max)}});
+      } else {
+        const auto& p = std::get<planning::Polytope>(world.obstacles[k]);
+        json normals = json::array(), offsets = json::array();
+        for (const auto& f : p.faces) {
+          normals.push_back(vec(f.normal));
+          offsets.push_back(f.offset);
+        }
+        polytopes.push_back({{"name", name}, {"normals", normals}, {"offsets", offsets}});
+      }
+    }
+    w["boxes"] = boxes;
+    w["polytopes"] = polytopes;
+  }
+  json windows = json::array();
+  for (const sim::ScenarioWindow& sw : sc.world.windows) {
+    const planning::Window& win = sw.window;
+    windows.push_back({{"name", sw.name},
+                       {"center", vec(win.centre)},
+                       {"normal", vec(win.normal)},
+                       {"long_axis", vec(win.long_axis)},
+                       {"long_side", win.long_side},
+                       {"short_side", win.short_side},
+                       {"thickness", win.thickness},
+                       {"frame_width", win.frame_width}});
+  }
+  w["windows"] = windows;
+  require_finite_json(w, "world");
+  return w.dump(2) + "\n";
+}
+
+RunFiles write_run(const std::filesystem::path& dir, const sim::Scenario& sc,
+                   const sim::ScenarioResult& r) {
+  // Everything formatted first: a refusal leaves the folder as it was.
+  std::vector<std::string> logs;
+  for (const sim::Log& log : r.simulation.logs) logs.push_back(log_to_csv(log));
+  const std::string summary = run_summary_json(sc, r);
+  const std::string world = run_world_json(sc);
+  RunFiles files;
+  std::filesystem::create_directories(dir / "vehicles");
+  for (std::size_t i = 0; i < logs.size(); ++i) {
+    files.logs.push_back(dir / run_log_name(sc.vehicles[i].name));
+    write_file_atomically(files.logs.back(), logs[i]);
+  }
+  files.world = dir / "world.json";
+  write_file_atomically(files.world, world);
+  // The summary last: it names the logs, so it never points at a log of another run.
+  files.summary = dir / "summary.json";
+  write_file_atomically(files.summary, summary);
+  return files;
+}
+
+}  // namespace flatflight::io
