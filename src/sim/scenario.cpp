@@ -605,9 +605,13 @@ ScenarioResult run_scenario(const Scenario& sc, const ScenarioRunOptions& option
     }
     r.name = c.name;
     if (r.name.empty()) {
+      // Angles in degrees, the way a reader states them.
+      const bool angle = c.metric == Metric::kMaxTilt && c.ratio_to < 0;
+      const double k = angle ? 180.0 / 3.14159265358979323846 : 1.0;
+      const std::string unit = angle ? " deg" : "";
       r.name = what;
-      if (c.min) r.name += " >= " + g(*c.min);
-      if (c.max) r.name += std::string(c.min ? " and" : "") + " <= " + g(*c.max);
+      if (c.min) r.name += " >= " + g(*c.min * k) + unit;
+      if (c.max) r.name += std::string(c.min ? " and" : "") + " <= " + g(*c.max * k) + unit;
     }
     r.value = value;
     r.defined = defined;
