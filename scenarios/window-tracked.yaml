@@ -31,6 +31,6 @@ vehicles:
     reference: plan
 criteria:
   - {vehicle: plus, metric: min_window_clearance, min: 0.005,
-     name: "the airframe's box never touches the frame"}
+     name: "the airframe's box keeps 5 mm from the frame"}
   - {vehicle: plus, metric: max_position_error, max: 0.02}
   - {vehicle: plus, metric: recovered, max: 8.0}

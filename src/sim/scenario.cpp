@@ -617,14 +617,19 @@ ScenarioResult run_scenario(const Scenario& sc, const ScenarioRunOptions& option
     r.defined = defined;
     r.passed = defined && (!c.max || value <= *c.max) && (!c.min || value >= *c.min);
     if (!defined) {
-      r.reason = what + ": nothing measured (" +
+      r.reason = r.name + ": " + what + ": nothing measured (" +
                  (c.metric == Metric::kRecovered ? std::string("never recovered")
                                                  : std::string("no window or obstacle in reach")) +
                  ")";
     } else if (!r.passed) {
-      r.reason = what + " = " + g(value) + " " + metric_unit(c.metric) + ", " +
-                 (c.max && value > *c.max ? "above the maximum " + g(*c.max)
-                                          : "below the minimum " + g(*c.min));
+      const bool angle = c.metric == Metric::kMaxTilt && c.ratio_to < 0;
+      const double k = angle ? 180.0 / 3.14159265358979323846 : 1.0;
+      const std::string unit =
+          c.ratio_to >= 0 ? "" : angle ? " deg" : " " + std::string(metric_unit(c.metric));
+      r.reason = r.name + ": " + what + " = " + g(value * k) + unit + ", " +
+                 (c.max && value > *c.max ? "above the maximum " + g(*c.max * k)
+                                          : "below the minimum " + g(*c.min * k)) +
+                 unit;
     }
     if (!r.passed && result.passed) {
       result.passed = false;

@@ -1,0 +1,166 @@
+// Every bundled scenario run end to end through the binary (`flatflight run`): exit 0, every
+// criterion passed in summary.json, and the summary's figures recomputed independently from
+// the written logs (RMS and maximum position error from the position and reference columns,
+// maximum tilt from the quaternion). Each broken variant (scenarios/broken/) exits 3 and
+// names the failed criterion.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../support/run_cli.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using flatflight::testing::run_cli;
+using flatflight::testing::slurp;
+using nlohmann::json;
+
+struct Csv {
+  std::vector<std::string> names;
+  std::vector<std::vector<double>> rows;
+  int col(const std::string& n) const {
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == n) return static_cast<int>(i);
+    return -1;
+  }
+};
+
+Csv read_csv(const fs::path& p) {
+  Csv c;
+  std::istringstream in(slurp(p));
+  std::string line;
+  std::getline(in, line);
+  std::stringstream h(line);
+  for (std::string f; std::getline(h, f, ',');) c.names.push_back(f);
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream r(line);
+    for (std::string f; std::getline(r, f, ',');) row.push_back(std::stod(f));
+    c.rows.push_back(row);
+  }
+  return c;
+}
+
+fs::path out_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("flatflight_scenarios_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+json run_scenario(const std::string& file, int expected_exit, std::string* output = nullptr) {
+  const fs::path scenario = fs::path(FLATFLIGHT_SOURCE_DIR) / "scenarios" / file;
+  const fs::path out = out_dir(fs::path(file).stem().string());
+  const auto r = run_cli("run " + scenario.string() + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, expected_exit) << r.output;
+  if (output) *output = r.output;
+  EXPECT_TRUE(fs::exists(out / "summary.json")) << r.output;
+  json s = json::parse(slurp(out / "summary.json"));
+  s["_dir"] = out.string();
+  return s;
+}
+
+const json& vehicle(const json& s, const std::string& name) {
+  for (const json& v : s["vehicles"])
+    if (v["name"] == name) return v;
+  ADD_FAILURE() << "no vehicle " << name;
+  return s["vehicles"][0];
+}
+
+// The summary's tracking figures against the log they came from.
+void check_against_log(const json& s, const std::string& name) {
+  const json& v = vehicle(s, name);
+  const Csv log = read_csv(fs::path(s["_dir"].get<std::string>()) / v["log"].get<std::string>());
+  const int x = log.col("x"), xr = log.col("x_ref"), qw = log.col("qw"), phase = log.col("phase");
+  ASSERT_GE(x, 0);
+  ASSERT_GE(xr, 0);
+  ASSERT_GE(phase, 0);
+  double max_e = 0.0, max_tilt = 0.0, sum = 0.0;
+  long n = 0;
+  for (const auto& row : log.rows) {
+    double e2 = 0.0;
+    for (int k = 0; k < 3; ++k) e2 += std::pow(row[x + k] - row[xr + k], 2);
+    const double e = std::sqrt(e2);
+    sum += e2;
+    ++n;
+    max_e = std::max(max_e, e);
+    // Tilt from the quaternion: R33 = 1 - 2 (qx^2 + qy^2).
+    const double r33 = 1.0 - 2.0 * (std::pow(row[qw + 1], 2) + std::pow(row[qw + 2], 2));
+    max_tilt = std::max(max_tilt, std::acos(std::clamp(r33, -1.0, 1.0)));
+  }
+  const json& m = v["metrics"];
+  EXPECT_NEAR(m["max_tilt_rad"].get<double>(), max_tilt, 1e-9);
+  // Without attitude-only phases, every sample is tracked.
+  bool attitude_phase = false;
+  for (const auto& row : log.rows) attitude_phase = attitude_phase || row[phase] != 0.0;
+  if (!attitude_phase) {
+    EXPECT_NEAR(m["max_position_error_m"].get<double>(), max_e, 1e-9 * (1.0 + max_e));
+    EXPECT_NEAR(m["rms_position_error_m"].get<double>(), std::sqrt(sum / static_cast<double>(n)),
+                1e-9 * (1.0 + max_e));
+  }
+}
+
+void expect_all_passed(const json& s) {
+  EXPECT_TRUE(s["passed"].get<bool>());
+  for (const json& c : s["criteria"]) EXPECT_TRUE(c["passed"].get<bool>()) << c.dump();
+}
+
+TEST(BundledScenarios, AggressiveTrackingGeometricPassesHoverFails) {
+  const json s = run_scenario("aggressive-tracking.yaml", 0);
+  expect_all_passed(s);
+  check_against_log(s, "geometric");
+  check_against_log(s, "hover");
+  const json& g = vehicle(s, "geometric")["metrics"];
+  const json& h = vehicle(s, "hover")["metrics"];
+  // Far from hover: 5 m/s and past 60 degrees of tilt.
+  EXPECT_GE(g["max_speed_mps"].get<double>(), 4.8);
+  EXPECT_GE(g["max_tilt_rad"].get<double>(), 60.0 * M_PI / 180.0);
+  EXPECT_LE(g["rms_position_error_m"].get<double>(), 0.05);
+  // The linear controller, on the same reference, loses it.
+  EXPECT_GE(h["rms_position_error_m"].get<double>(), 1.0);
+}
+
+TEST(BundledScenarios, WindowSequencedPassesWithThreeControllers) {
+  const json s = run_scenario("window-sequenced.yaml", 0);
+  expect_all_passed(s);
+  check_against_log(s, "plus");
+  const json& v = vehicle(s, "plus");
+  std::vector<std::string> phases;
+  for (const json& p : v["phases"]) phases.push_back(p["name"]);
+  EXPECT_EQ(phases, (std::vector<std::string>{"momentum", "roll through", "level", "hover"}));
+  // The flown clearance against the plan's certified one (the attitude controller holds the
+  // passage's constant attitude, so the box flies the planned parabola to within mm).
+  const double flown = v["metrics"]["min_window_clearance_m"].get<double>();
+  const double planned = v["plan"]["window_clearance_lower_m"].get<double>();
+  EXPECT_GT(flown, 0.005);
+  EXPECT_NEAR(flown, planned, 0.003);
+}
+
+TEST(BundledScenarios, WindowTrackedPassesAndComparesWithSequenced) {
+  const json t = run_scenario("window-tracked.yaml", 0);
+  expect_all_passed(t);
+  check_against_log(t, "plus");
+  const json& m = vehicle(t, "plus")["metrics"];
+  EXPECT_LE(m["max_position_error_m"].get<double>(), 0.02);
+  EXPECT_GT(m["min_window_clearance_m"].get<double>(), 0.005);
+}
+
+TEST(BundledScenarios, BrokenVariantsFailWithAReason) {
+  for (const char* file : {"broken/aggressive-tracking-slow-motor.yaml",
+                           "broken/window-sequenced-narrow.yaml",
+                           "broken/window-tracked-narrow.yaml"}) {
+    SCOPED_TRACE(file);
+    std::string output;
+    const json s = run_scenario(file, 3, &output);
+    EXPECT_FALSE(s["passed"].get<bool>());
+    EXPECT_NE(output.find("criterion failed: "), std::string::npos) << output;
+    EXPECT_TRUE(s.contains("failure"));
+  }
+}
+
+}  // namespace
