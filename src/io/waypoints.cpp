@@ -1,7 +1,5 @@
 #include "flatflight/io/waypoints.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <cmath>
 #include <set>
 
@@ -9,88 +7,30 @@
 #include "flatflight/error.hpp"
 #include "flatflight/io/atomic_file.hpp"
 #include "flatflight/trajectory/derivative_order.hpp"
+#include "yaml_reader.hpp"
 
 namespace flatflight::io {
 namespace {
 
 const char* const kDerivativeNames[] = {"position", "velocity", "acceleration", "jerk"};
 
-int line_of(const YAML::Node& node) {
-  const YAML::Mark m = node.Mark();
-  return m.line >= 0 ? m.line + 1 : 0;
+using detail::line_of;
+using detail::node_text;
+using detail::YamlReader;
+
+FixedDerivative derivative_from(const YamlReader& r, const YAML::Node& node,
+                                const std::string& field) {
+  if (!node.IsSequence() || node.size() != 3) {
+    r.fail(field, "expected [x, y, z] (~ for a free axis), got " + node_text(node), node);
+  }
+  FixedDerivative f;
+  f.line = line_of(node);
+  for (int d = 0; d < 3; ++d) {
+    if (node[d].IsNull()) continue;
+    f.axes[d] = r.number(node[d], detail::index_field(field, d));
+  }
+  return f;
 }
-
-std::string node_text(const YAML::Node& node) {
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
-  if (node.IsSequence()) return "a list";
-  if (node.IsMap()) return "a mapping";
-  return "nothing";
-}
-
-struct YamlReader {
-  const std::string& source;
-
-  [[noreturn]] void fail(const std::string& field, const std::string& message,
-                         const YAML::Node& node) const {
-    throw InputError(field, message, source, line_of(node));
-  }
-
-  double number(const YAML::Node& node, const std::string& field) const {
-    double v = 0.0;
-    if (!node.IsScalar() || !detail::parse_finite(detail::trim(node.Scalar()), v)) {
-      fail(field, "expected a finite number, got " + node_text(node), node);
-    }
-    return v;
-  }
-
-  std::string word(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) fail(field, "expected a word, got " + node_text(node), node);
-    return node.Scalar();
-  }
-
-  // Map entries checked against the allowed keys (and for duplicates).
-  std::vector<std::pair<std::string, YAML::Node>> entries(
-      const YAML::Node& map, const std::string& field, const std::set<std::string>& allowed) const {
-    if (!map.IsMap()) fail(field, "expected a mapping, got " + node_text(map), map);
-    std::vector<std::pair<std::string, YAML::Node>> out;
-    std::set<std::string> seen;
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      if (!it->first.IsScalar()) fail(field, "keys must be words", it->first);
-      const std::string key = it->first.Scalar();
-      const std::string path = field.empty() ? key : field + "." + key;
-      if (!allowed.count(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(path, "unknown key (expected one of: " + list + ")", it->first);
-      }
-      if (!seen.insert(key).second) fail(path, "given twice", it->first);
-      out.emplace_back(key, it->second);
-    }
-    return out;
-  }
-
-  Eigen::Vector3d position(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsSequence() || node.size() != 3) {
-      fail(field, "expected [x, y, z], got " + node_text(node), node);
-    }
-    Eigen::Vector3d p;
-    for (int d = 0; d < 3; ++d) p[d] = number(node[d], field + "[" + std::to_string(d) + "]");
-    return p;
-  }
-
-  FixedDerivative derivative(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsSequence() || node.size() != 3) {
-      fail(field, "expected [x, y, z] (~ for a free axis), got " + node_text(node), node);
-    }
-    FixedDerivative f;
-    f.line = line_of(node);
-    for (int d = 0; d < 3; ++d) {
-      if (node[d].IsNull()) continue;
-      f.axes[d] = number(node[d], field + "[" + std::to_string(d) + "]");
-    }
-    return f;
-  }
-};
 
 Boundary boundary_from(const YamlReader& r, const YAML::Node& node, const std::string& field) {
   const std::string w = r.word(node, field);
@@ -106,7 +46,6 @@ Boundary boundary_from(const YamlReader& r, const YAML::Node& node, const std::s
   }
   return b;
 }
-
 
 }  // namespace
 
@@ -238,14 +177,14 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
         Waypoint w;
         w.line = line_of(item);
         if (item.IsSequence()) {
-          w.position = r.position(item, field);
+          w.position = r.vector3(item, field);
         } else {
           bool have_position = false;
           for (const auto& [wkey, wnode] : r.entries(
                    item, field, {"position", "time", "velocity", "acceleration", "jerk", "yaw"})) {
             const std::string wfield = field + "." + wkey;
             if (wkey == "position") {
-              w.position = r.position(wnode, wfield);
+              w.position = r.vector3(wnode, wfield);
               have_position = true;
             } else if (wkey == "time") {
               w.time = r.number(wnode, wfield);
@@ -255,7 +194,7 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
               w.yaw_line = line_of(wnode);
             } else {
               const int order = wkey == "velocity" ? 1 : wkey == "acceleration" ? 2 : 3;
-              w.derivatives[order - 1] = r.derivative(wnode, wfield);
+              w.derivatives[order - 1] = derivative_from(r, wnode, wfield);
             }
           }
           if (!have_position) r.fail(field + ".position", "missing", item);
