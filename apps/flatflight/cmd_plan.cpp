@@ -2,17 +2,20 @@
 // file, written as a JSON trajectory, a Crazyflie CSV or samples.
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "args.hpp"
 #include "commands.hpp"
 #include "flatflight/error.hpp"
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/io/waypoints.hpp"
+#include "flatflight/io/world_json.hpp"
+#include "flatflight/model/presets.hpp"
 #include "flatflight/planning/waypoint_problem.hpp"
 #include "flatflight/trajectory/derivative_order.hpp"
-#include "flatflight/model/presets.hpp"
 #include "flatflight/trajectory/refit.hpp"
 #include "report_hooks.hpp"
 
@@ -31,12 +34,42 @@ const std::vector<OptionSpec> kOptions = {
     {"max-pieces", true,
      "--max-pieces K     re-fit into at most K degree-7 pieces (C^3), reporting the "
      "position error (a Crazyflie holds 31)"},
+    {"vehicle", true,
+     "--vehicle PRESET   crazyflie (default), hummingbird, plus, pico: the planner's radius, "
+     "box and limits around obstacles, and the report's feasibility"},
 };
 
 std::string g(double v) {
   char buf[40];
   std::snprintf(buf, sizeof(buf), "%.6g", v);
   return buf;
+}
+
+// What planning::plan certified (a file with obstacles, a window or a clearance).
+void print_planned(const planning::Plan& p, const model::Vehicle& vehicle, bool bounds_defaulted) {
+  std::printf("planner: %s, clearance required %s m (vehicle radius %s m), bounds %s\n",
+              vehicle.name().c_str(), g(p.clearance_required).c_str(), g(p.radius).c_str(),
+              bounds_defaulted ? "around the waypoints (+1 m)" : "from the file");
+  if (p.clearance.obstacle >= 0 || p.clearance.upper < 1000.0) {
+    std::printf(
+        "clearance: certified >= %s m from the obstacles (closest %s m at t = %s s, "
+        "obstacles[%d])\n",
+        g(p.clearance.lower).c_str(), g(p.clearance.upper).c_str(), g(p.clearance.time).c_str(),
+        p.clearance.obstacle);
+  } else {
+    std::printf("clearance: no obstacle within range\n");
+  }
+  if (p.window) {
+    const planning::WindowPassage& w = *p.window;
+    std::printf(
+        "window: roll %s deg, speed %s m/s, thrust %s N, crossing at t = %s s; the box keeps "
+        "certified >= %s m from the frame\n",
+        g(w.roll * 180.0 / std::numbers::pi).c_str(), g(w.speed).c_str(), g(w.thrust).c_str(),
+        g(p.window_time).c_str(), g(p.window_clearance.lower).c_str());
+  }
+  std::printf("feasibility (%s): %s\n", vehicle.name().c_str(),
+              p.feasible ? "within every rotor, rate, tilt and speed limit"
+                         : p.feasibility.describe().c_str());
 }
 
 }  // namespace
@@ -50,6 +83,9 @@ int cmd_plan(const Arguments& argv) {
                                   "t,x,y,z[,yaw]\n(t: the time each waypoint is reached; "
                                   "without it, durations come from a trapezoidal speed "
                                   "profile).\nRest to rest unless the file says otherwise. "
+                                  "With bounds, obstacles, a window or a clearance in the file, "
+                                  "the trajectory is planned\naround them for --vehicle and "
+                                  "certified collision-free; world.json is written beside it.\n"
                                   "Formats: docs/formats.md.",
                                   kOptions)
                           .c_str());
@@ -88,7 +124,8 @@ int cmd_plan(const Arguments& argv) {
       throw UsageError("--order: " + e.message());
     }
   }
-  const planning::PlannedTrajectory plan = planning::plan_waypoints(file, order);
+  const model::Vehicle vehicle = model::preset(args.string_or("vehicle", "crazyflie"));
+  const planning::PlannedTrajectory plan = planning::plan_waypoints(file, order, vehicle);
   const trajectory::PiecewisePolynomial& traj = plan.trajectory;
 
   std::optional<trajectory::RefitResult> refit;
@@ -102,10 +139,12 @@ int cmd_plan(const Arguments& argv) {
   const auto speed = trajectory::max_norm(written, 1, 0, 3, 1e-9);
   const auto accel = trajectory::max_norm(written, 2, 0, 3, 1e-9);
 
-  std::printf(
-      "waypoints: %zu from %s, %s, durations %s\n", file.waypoints.size(), file.source.c_str(),
-      trajectory::order_words(order).c_str(),
-      plan.durations_allocated ? "allocated (trapezoidal speed profile)" : "from the file's times");
+  std::printf("waypoints: %zu from %s, %s, durations %s\n", file.waypoints.size(),
+              file.source.c_str(), trajectory::order_words(order).c_str(),
+              plan.plan                  ? "chosen by the planner around obstacles"
+              : plan.durations_allocated ? "allocated (trapezoidal speed profile)"
+                                         : "from the file's times");
+  if (plan.plan) print_planned(*plan.plan, vehicle, !file.bounds);
   std::printf("pieces: %d (degree %d)\n", traj.piece_count(), traj.degree());
   std::printf("total time: %s s\n", g(traj.total_duration()).c_str());
   std::printf("cost: %s (sum over x, y, z of the integral of |d^%d p/dt^%d|^2)\n",
@@ -131,11 +170,26 @@ int cmd_plan(const Arguments& argv) {
   }
   std::printf("wrote: %s (%s)\n", out.c_str(), io::to_string(format).c_str());
   const std::filesystem::path out_path(out);
+  const std::filesystem::path dir = out_path.has_parent_path() ? out_path.parent_path() : ".";
   io::ReportOptions report = plan_report_options(
-      written, model::preset("crazyflie"), file.source,
+      written, vehicle, file.source,
       format == io::TrajectoryFormat::kSamples ? "" : out_path.filename().string());
   report.world = world_beside(args.positionals()[0]);
-  return write_run_report("plan", out_path.has_parent_path() ? out_path.parent_path() : ".", report);
+  if (plan.plan) {  // the file's own world
+    const auto problem = planning::make_planning_problem(file);
+    std::vector<io::NamedWindow> windows;
+    if (problem.problem.window) windows.push_back({"window", *problem.problem.window});
+    io::write_world_json(dir / "world.json", &problem.problem.world, windows);
+    report.world = dir / "world.json";
+    std::printf("wrote: %s (the world, for the report)\n", report.world->string().c_str());
+  }
+  const int report_status = write_run_report("plan", dir, report);
+  if (plan.plan && !plan.plan->feasible) {
+    std::fprintf(stderr, "flatflight plan: error: the trajectory is beyond the %s's limits: %s\n",
+                 vehicle.name().c_str(), plan.plan->feasibility.describe().c_str());
+    return 3;  // written anyway: the report shows where
+  }
+  return report_status;
 }
 
 }  // namespace flatflight::cli

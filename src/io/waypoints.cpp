@@ -7,6 +7,7 @@
 #include "flatflight/error.hpp"
 #include "flatflight/io/atomic_file.hpp"
 #include "flatflight/trajectory/derivative_order.hpp"
+#include "world_yaml.hpp"
 #include "yaml_reader.hpp"
 
 namespace flatflight::io {
@@ -49,6 +50,27 @@ Boundary boundary_from(const YamlReader& r, const YAML::Node& node, const std::s
 
 }  // namespace
 
+bool WaypointFile::needs_planner() const {
+  if (has_world()) return true;
+  for (const Waypoint& w : waypoints) {
+    if (w.thrust_direction || w.thrust) return true;
+  }
+  return false;
+}
+
+int WaypointFile::line_of(const std::string& field) const {
+  // The last key not after the field that starts it is the longest such key.
+  for (auto it = key_lines.upper_bound(field); it != key_lines.begin();) {
+    --it;
+    const std::string& key = it->first;
+    if (field.compare(0, key.size(), key) == 0 &&
+        (field.size() == key.size() || field[key.size()] == '.' || field[key.size()] == '[')) {
+      return it->second;
+    }
+  }
+  return 0;
+}
+
 const char* derivative_key(int derivative) {
   return derivative >= 0 && derivative < 4 ? kDerivativeNames[derivative] : "derivative";
 }
@@ -88,6 +110,22 @@ void validate(const WaypointFile& f) {
       throw InputError(field + ".yaw", "contradicts yaw mode face_travel", f.source, w.yaw_line);
     }
   }
+  for (std::size_t i = 0; i < f.waypoints.size(); ++i) {
+    const Waypoint& w = f.waypoints[i];
+    const std::string field = "waypoints[" + std::to_string(i) + "]";
+    if (w.thrust && !w.thrust_direction) {
+      throw InputError(field + ".thrust", "needs a thrust_direction", f.source,
+                       f.line_of(field + ".thrust"));
+    }
+  }
+  if (f.window && (f.window->after_waypoint < 0 ||
+                   f.window->after_waypoint + 1 >= static_cast<int>(f.waypoints.size()))) {
+    throw InputError("window.after_waypoint",
+                     "must name a waypoint that has a next one (0 to " +
+                         std::to_string(f.waypoints.size() - 2) + "), got " +
+                         std::to_string(f.window->after_waypoint),
+                     f.source, f.line_of("window.after_waypoint"));
+  }
   if (f.yaw_mode == YawMode::kFaceTravel && f.waypoints.front().yaw) {
     throw InputError("waypoints[0].yaw", "contradicts yaw mode face_travel", f.source,
                      f.waypoints.front().yaw_line);
@@ -113,9 +151,14 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
   }
   bool have_waypoints = false;
   bool yaw_mode_given = false;
-  for (const auto& [key, node] : r.entries(
-           root, "",
-           {"format", "version", "order", "boundary", "time_allocation", "yaw", "waypoints"})) {
+  std::optional<YAML::Node> bounds_node, obstacles_node;
+  for (const auto& [key, node] :
+       r.entries(root, "",
+                 {"format", "version", "order", "boundary", "time_allocation", "yaw", "waypoints",
+                  "bounds", "obstacles", "window", "clearance"})) {
+    if (key == "bounds" || key == "obstacles" || key == "window" || key == "clearance") {
+      f.key_lines[key] = line_of(node);
+    }
     if (key == "format") {
       if (r.word(node, key) != "flatflight-waypoints") {
         r.fail(key, "expected flatflight-waypoints", node);
@@ -168,6 +211,23 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
           }
         }
       }
+    } else if (key == "bounds") {
+      f.bounds = detail::parse_bounds_yaml(node, source, key);
+      bounds_node = node;
+    } else if (key == "obstacles") {
+      f.obstacles = detail::parse_obstacles_yaml(node, source, key);
+      f.obstacles_given = true;
+      obstacles_node = node;
+      for (std::size_t i = 0; i < f.obstacles.size(); ++i) {
+        f.key_lines[detail::index_field(key, i)] = line_of(node[i]);
+      }
+    } else if (key == "window") {
+      f.window = detail::parse_window_yaml(node, source, key);
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        f.key_lines[key + "." + it->first.Scalar()] = line_of(it->second);
+      }
+    } else if (key == "clearance") {
+      f.clearance = r.positive(node, key);
     } else if (key == "waypoints") {
       have_waypoints = true;
       if (!node.IsSequence()) r.fail(key, "expected a list, got " + node_text(node), node);
@@ -176,12 +236,15 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
         const std::string field = "waypoints[" + std::to_string(i) + "]";
         Waypoint w;
         w.line = line_of(item);
+        f.key_lines[field] = w.line;
         if (item.IsSequence()) {
           w.position = r.vector3(item, field);
         } else {
           bool have_position = false;
-          for (const auto& [wkey, wnode] : r.entries(
-                   item, field, {"position", "time", "velocity", "acceleration", "jerk", "yaw"})) {
+          for (const auto& [wkey, wnode] :
+               r.entries(item, field,
+                         {"position", "time", "velocity", "acceleration", "jerk", "yaw",
+                          "thrust_direction", "thrust"})) {
             const std::string wfield = field + "." + wkey;
             if (wkey == "position") {
               w.position = r.vector3(wnode, wfield);
@@ -192,6 +255,13 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
             } else if (wkey == "yaw") {
               w.yaw = r.number(wnode, wfield);
               w.yaw_line = line_of(wnode);
+            } else if (wkey == "thrust_direction") {
+              w.thrust_direction = r.vector3(wnode, wfield);
+              if (!(w.thrust_direction->norm() > 0.0)) r.fail(wfield, "must not be zero", wnode);
+              f.key_lines[wfield] = line_of(wnode);
+            } else if (wkey == "thrust") {
+              w.thrust = r.positive(wnode, wfield);
+              f.key_lines[wfield] = line_of(wnode);
             } else {
               const int order = wkey == "velocity" ? 1 : wkey == "acceleration" ? 2 : 3;
               w.derivatives[order - 1] = derivative_from(r, wnode, wfield);
@@ -204,6 +274,10 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
     }
   }
   if (!have_waypoints) r.fail("waypoints", "missing", root);
+  if (f.bounds) {
+    detail::validate_world_yaml(planning::World{*f.bounds, f.obstacles}, &*bounds_node,
+                                obstacles_node ? &*obstacles_node : nullptr, source);
+  }
   bool any_yaw = false;
   for (const auto& w : f.waypoints) any_yaw = any_yaw || w.yaw.has_value();
   if (!yaw_mode_given && any_yaw) f.yaw_mode = YawMode::kWaypoints;

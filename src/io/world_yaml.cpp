@@ -17,8 +17,8 @@ using planning::AlignedBox;
 using planning::HalfSpace;
 using planning::Polytope;
 
-AlignedBox box_from(const YamlReader& r, const YAML::Node& node, const std::string& field,
-                    bool strict) {
+// min < max on every axis: bounds need room, and an obstacle volume (the report draws it).
+AlignedBox box_from(const YamlReader& r, const YAML::Node& node, const std::string& field) {
   AlignedBox box;
   bool have_min = false, have_max = false;
   for (const auto& [key, value] : r.entries(node, field, {"min", "max"})) {
@@ -28,12 +28,11 @@ AlignedBox box_from(const YamlReader& r, const YAML::Node& node, const std::stri
   if (!have_min) r.fail(join_field(field, "min"), "missing", node);
   if (!have_max) r.fail(join_field(field, "max"), "missing", node);
   for (int d = 0; d < 3; ++d) {
-    const bool bad = strict ? !(box.min[d] < box.max[d]) : box.min[d] > box.max[d];
+    const bool bad = !(box.min[d] < box.max[d]);
     if (bad) {
       r.fail(join_field(field, "max"),
-             std::string("must be ") + (strict ? "above" : "at least") + " min on every axis (" +
-                 "xyz"[d] + ": min " + format_double(box.min[d]) + ", max " +
-                 format_double(box.max[d]) + ")",
+             std::string("must be above min on every axis (") + "xyz"[d] + ": min " +
+                 format_double(box.min[d]) + ", max " + format_double(box.max[d]) + ")",
              node["max"]);
     }
   }
@@ -144,7 +143,7 @@ int line_named(const std::string& field, const YAML::Node* bounds, const YAML::N
 
 planning::AlignedBox parse_bounds_yaml(const YAML::Node& node, const std::string& source,
                                        const std::string& field) {
-  return box_from(YamlReader{source}, node, field, true);
+  return box_from(YamlReader{source}, node, field);
 }
 
 planning::Obstacle parse_obstacle_yaml(const YAML::Node& node, const std::string& source,
@@ -155,7 +154,7 @@ planning::Obstacle parse_obstacle_yaml(const YAML::Node& node, const std::string
     r.fail(field, "expected one key, box or polytope, got " + std::to_string(entries.size()), node);
   }
   const auto& [key, value] = entries.front();
-  if (key == "box") return box_from(r, value, join_field(field, key), false);
+  if (key == "box") return box_from(r, value, join_field(field, key));
   return polytope_from(r, value, join_field(field, key));
 }
 
@@ -197,7 +196,7 @@ planning::Window parse_window_yaml(const YAML::Node& node, const std::string& so
     } else if (key == "short_side") {
       w.short_side = r.positive(value, f);
     } else if (key == "thickness") {
-      w.thickness = r.non_negative(value, f);
+      w.thickness = r.positive(value, f);
     } else if (key == "frame_width") {
       w.frame_width = r.positive(value, f);
     } else {

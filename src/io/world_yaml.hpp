@@ -38,7 +38,7 @@ planning::AlignedBox parse_bounds_yaml(const YAML::Node& node, const std::string
                                        const std::string& field = "bounds");
 
 // One obstacle: a mapping with exactly one key, `box` or `polytope`. Checks a box's
-// min <= max, a polytope's normals (non-zero, as many as offsets, at most kMaxPolytopeFaces)
+// min < max, a polytope's normals (non-zero, as many as offsets, at most kMaxPolytopeFaces)
 // or vertices (4 to kMaxPolytopeVertices spanning a volume; converted to the half-spaces of
 // their convex hull).
 planning::Obstacle parse_obstacle_yaml(const YAML::Node& node, const std::string& source,
@@ -49,7 +49,7 @@ std::vector<planning::Obstacle> parse_obstacles_yaml(const YAML::Node& node,
                                                      const std::string& field = "obstacles");
 
 // `window: {...}`: centre, normal, long_axis, long_side, short_side required; thickness,
-// frame_width (defaults above) and after_waypoint (default 0) optional. Checked with
+// frame_width (defaults above, both > 0) and after_waypoint (default 0) optional. Checked with
 // planning::window_frame (normal and long axis non-zero and perpendicular, long_side >=
 // short_side > 0, ...), the error naming the key's line. Whether the vehicle can pass it is
 // the planner's question, not the file's.

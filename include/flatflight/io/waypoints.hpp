@@ -16,14 +16,26 @@
 //       velocity: [1, 0, ~]     # also acceleration, jerk; ~ leaves that axis free
 //       yaw: 0.5
 //     - [1, 0, 1]               # a bare position
+// Planning around obstacles (planning::plan; the keys of src/io/world_yaml.hpp):
+//   bounds: {min: [x, y, z], max: [x, y, z]}
+//   obstacles: [{box: {min, max}}, {polytope: {normals, offsets}}, {polytope: {vertices}}]
+//   window: {centre, normal, long_axis, long_side, short_side, thickness, frame_width,
+//            after_waypoint}
+//   clearance: 0.1              # m the vehicle's centre keeps from obstacles
+//   waypoints:
+//     - position: [1, 0, 1]
+//       thrust_direction: [0, -0.5, 1]   # a required attitude there (b3), optional thrust (N)
 #include <Eigen/Core>
 #include <array>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "flatflight/planning/window.hpp"
+#include "flatflight/planning/world.hpp"
 
 namespace flatflight::io {
 
@@ -39,7 +51,11 @@ struct Waypoint {
   // derivatives[r - 1]: r = 1 velocity, 2 acceleration, 3 jerk.
   std::array<std::optional<FixedDerivative>, 3> derivatives;
   std::optional<double> yaw;  // rad
-  int line = 0;               // where the waypoint is written
+  // A required thrust direction b3 there, and optionally the thrust u1 (N): a fixed
+  // acceleration (planning/thrust_direction.hpp).
+  std::optional<Eigen::Vector3d> thrust_direction;
+  std::optional<double> thrust;
+  int line = 0;  // where the waypoint is written
   int time_line = 0;
   int yaw_line = 0;
 };
@@ -72,7 +88,25 @@ struct WaypointFile {
   std::optional<int> yaw_order;  // 2 or 3
   int yaw_line = 0;
 
+  // The planning keys. With any of them (or a waypoint's thrust_direction) the file is a
+  // planning::PlanningProblem (planning/waypoint_problem.hpp: make_planning_problem).
+  std::optional<planning::AlignedBox> bounds;  // default: around the waypoints
+  std::vector<planning::Obstacle> obstacles;
+  bool obstacles_given = false;  // "obstacles:" written, even as an empty list
+  std::optional<planning::Window> window;
+  std::optional<double> clearance;  // m; default the vehicle's radius + 0.05
+  // The line of each planning key, by the planner's field names: "bounds", "obstacles",
+  // "obstacles[i]", "window", "window.KEY", "clearance", "waypoints[i]",
+  // "waypoints[i].thrust_direction", "waypoints[i].thrust".
+  std::map<std::string, int> key_lines;
+
   bool has_times() const { return !waypoints.empty() && waypoints.front().time.has_value(); }
+  bool has_world() const { return bounds || obstacles_given || window || clearance; }
+  // has_world(), or a waypoint with a thrust direction: planned by planning::plan.
+  bool needs_planner() const;
+  // The line of the key the field names (the longest key that starts the field: a field
+  // "obstacles[2].faces[0]" gets the line of "obstacles[2]"), 0 when none.
+  int line_of(const std::string& field) const;
 };
 
 // Both throw InputError naming the field, the source and the line: empty or non-UTF-8 text,
