@@ -156,9 +156,6 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
        r.entries(root, "",
                  {"format", "version", "order", "boundary", "time_allocation", "yaw", "waypoints",
                   "bounds", "obstacles", "window", "clearance"})) {
-    if (key == "bounds" || key == "obstacles" || key == "window" || key == "clearance") {
-      f.key_lines[key] = line_of(node);
-    }
     if (key == "format") {
       if (r.word(node, key) != "flatflight-waypoints") {
         r.fail(key, "expected flatflight-waypoints", node);
@@ -274,6 +271,12 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
     }
   }
   if (!have_waypoints) r.fail("waypoints", "missing", root);
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string& key = it->first.Scalar();
+    if (key == "bounds" || key == "obstacles" || key == "window" || key == "clearance") {
+      f.key_lines[key] = line_of(it->first);  // a block list or mapping is marked at its first item
+    }
+  }
   if (f.bounds) {
     detail::validate_world_yaml(planning::World{*f.bounds, f.obstacles}, &*bounds_node,
                                 obstacles_node ? &*obstacles_node : nullptr, source);
