@@ -12,7 +12,7 @@ description: a window 3 cm taller than the vehicle, threaded by trajectory, atti
 settings: {duration: 9.0, physics_dt: 0.0005, control_rate: 500, log_rate: 500}
 world:
   windows:
-    - name: gate
+    gate:
       centre: [2.0, 0.0, 1.5]
       normal: [1.0, 0.0, 0.0]
       long_axis: [0.0, 0.70710678118654752, 0.70710678118654752]

@@ -6,6 +6,7 @@
 #include "flatflight/error.hpp"
 #include "flatflight/io/atomic_file.hpp"
 #include "flatflight/io/log_csv.hpp"
+#include "flatflight/io/world_json.hpp"
 
 namespace flatflight::io {
 namespace {
@@ -25,8 +26,6 @@ void require_finite_json(const json& j, const std::string& path) {
       require_finite_json(j[i], path + "[" + std::to_string(i) + "]");
   }
 }
-
-json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 const char* series_of(sim::Metric m) {
   switch (m) {
@@ -176,43 +175,9 @@ std::string run_summary_json(const sim::Scenario& sc, const sim::ScenarioResult&
 }
 
 std::string run_world_json(const sim::Scenario& sc) {
-  json w = json::object();
-  if (sc.world.obstacles) {
-    const planning::World& world = *sc.world.obstacles;
-    w["bounds"] = {{"min", vec(world.bounds.min)}, {"max", vec(world.bounds.max)}};
-    json boxes = json::array(), polytopes = json::array();
-    for (std::size_t k = 0; k < world.obstacles.size(); ++k) {
-      const std::string name = "obstacles[" + std::to_string(k) + "]";
-      if (const auto* b = std::get_if<planning::AlignedBox>(&world.obstacles[k])) {
-        boxes.push_back({{"name", name}, {"min", vec(b->min)}, {"max", vec(b->max)}});
-      } else {
-        const auto& p = std::get<planning::Polytope>(world.obstacles[k]);
-        json normals = json::array(), offsets = json::array();
-        for (const auto& f : p.faces) {
-          normals.push_back(vec(f.normal));
-          offsets.push_back(f.offset);
-        }
-        polytopes.push_back({{"name", name}, {"normals", normals}, {"offsets", offsets}});
-      }
-    }
-    w["boxes"] = boxes;
-    w["polytopes"] = polytopes;
-  }
-  json windows = json::array();
-  for (const sim::ScenarioWindow& sw : sc.world.windows) {
-    const planning::Window& win = sw.window;
-    windows.push_back({{"name", sw.name},
-                       {"center", vec(win.centre)},
-                       {"normal", vec(win.normal)},
-                       {"long_axis", vec(win.long_axis)},
-                       {"long_side", win.long_side},
-                       {"short_side", win.short_side},
-                       {"thickness", win.thickness},
-                       {"frame_width", win.frame_width}});
-  }
-  w["windows"] = windows;
-  require_finite_json(w, "world");
-  return w.dump(2) + "\n";
+  std::vector<NamedWindow> windows;
+  for (const sim::ScenarioWindow& w : sc.world.windows) windows.push_back({w.name, w.window});
+  return world_json(sc.world.obstacles ? &*sc.world.obstacles : nullptr, windows);
 }
 
 RunFiles write_run(const std::filesystem::path& dir, const sim::Scenario& sc,

@@ -13,6 +13,7 @@
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/math/so3.hpp"
 #include "flatflight/model/presets.hpp"
+#include "world_yaml.hpp"
 
 namespace flatflight::io {
 namespace {
@@ -175,48 +176,6 @@ Eigen::Matrix3d attitude_from(const Map& m) {
   e.pitch = m.number_or("pitch_deg", 0.0) * kDeg;
   e.yaw = m.number_or("yaw_deg", 0.0) * kDeg;
   return math::rotation_from_euler_zxy(e);
-}
-
-// The world's bounds and obstacles (the keys of waypoint files' worlds).
-planning::World parse_world_shim(const Map& w) {
-  planning::World world;
-  const Map b = w.map("bounds", {"min", "max"});
-  world.bounds.min = b.vec3("min");
-  world.bounds.max = b.vec3("max");
-  if (w.has("obstacles")) {
-    const auto items = list_at(w, "obstacles");
-    for (std::size_t i = 0; i < items.size(); ++i) {
-      const Map o(items[i], item(w, "obstacles", i), w.source(), {"min", "max", "name"});
-      planning::AlignedBox box{o.vec3("min"), o.vec3("max")};
-      world.obstacles.emplace_back(box);
-    }
-  }
-  try {
-    planning::validate(world);
-  } catch (const InputError& e) {
-    throw InputError(w.path(e.field()), e.message(), w.source(), line_of(w.node()));
-  }
-  return world;
-}
-
-sim::ScenarioWindow window_from(const Map& m) {
-  sim::ScenarioWindow out;
-  out.name = m.word_or("name", "");
-  planning::Window& w = out.window;
-  w.centre = m.vec3("centre");
-  w.normal = m.vec3_or("normal", w.normal);
-  w.long_axis = m.vec3_or("long_axis", w.long_axis);
-  w.long_side = m.positive("long_side", 0.0);
-  w.short_side = m.positive("short_side", 0.0);
-  w.thickness = m.non_negative("thickness", 0.02);
-  w.frame_width = m.positive("frame_width", 0.04);
-  try {
-    planning::window_frame(w);
-  } catch (const InputError& e) {
-    const std::string key = e.field().substr(e.field().find('.') + 1);
-    throw InputError(m.path(key), e.message(), m.source(), line_of(m.has(key) ? m.at(key) : m.node()));
-  }
-  return out;
 }
 
 struct Context {
@@ -556,21 +515,21 @@ sim::Scenario parse_scenario_yaml(std::string_view text, const std::string& sour
         sc.world.ground_height = gm.number_or("height", 0.0);
       }
     }
-    if (w.has("bounds")) {
-      sc.world.obstacles = parse_world_shim(w);
-    } else if (w.has("obstacles")) {
-      w.fail_key("obstacles", "obstacles need world.bounds");
+    if (w.has("bounds") || w.has("obstacles")) {
+      detail::WorldYamlOptions o;
+      o.field = "world";
+      o.other_keys = {"ground", "windows"};
+      sc.world.obstacles = detail::parse_world_yaml(w.node(), source, o);
     }
     if (w.has("windows")) {
-      const auto items = list_at(w, "windows");
-      for (std::size_t i = 0; i < items.size(); ++i) {
-        const std::string f = item(w, "windows", i);
-        sc.world.windows.push_back(window_from(
-            Map(items[i], f, source,
-                {"name", "centre", "normal", "long_axis", "long_side", "short_side", "thickness",
-                 "frame_width"})));
-        if (sc.world.windows.back().name.empty())
-          sc.world.windows.back().name = "window " + std::to_string(i + 1);
+      // A mapping from each window's name to its keys (io/world_yaml: docs/formats.md).
+      const YAML::Node node = w.at("windows");
+      if (!node.IsMap())
+        w.fail_key("windows", "expected a mapping from each window's name to its keys");
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        const std::string name = it->first.Scalar();
+        sc.world.windows.push_back(
+            {name, detail::parse_window_yaml(it->second, source, w.path("windows") + "." + name)});
       }
     }
   }

@@ -107,8 +107,8 @@ TEST(ScenarioFile, ErrorsNameFileLineAndKey) {
   t.replace(t.find("    reference"), 0, "    phases: []\n");
   EXPECT_EQ(error_of(t), "s.yaml:4: vehicles[0]: give either reference and controller, or phases");
 
-  t = kMinimal + "world:\n  windows:\n    - {name: w, centre: [1, 0, 1], long_side: 0.1, short_side: 0.3}\n";
-  EXPECT_NE(error_of(t).find("s.yaml:10: world.windows[0].long_side"), std::string::npos)
+  t = kMinimal + "world:\n  windows:\n    w: {centre: [1, 0, 1], normal: [1, 0, 0], long_axis: [0, 1, 0], long_side: 0.1, short_side: 0.3}\n";
+  EXPECT_NE(error_of(t).find("s.yaml:10: world.windows.w.long_side"), std::string::npos)
       << error_of(t);
 
   t = kMinimal;
