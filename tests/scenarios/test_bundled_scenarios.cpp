@@ -150,10 +150,25 @@ TEST(BundledScenarios, WindowTrackedPassesAndComparesWithSequenced) {
   EXPECT_GT(m["min_window_clearance_m"].get<double>(), 0.005);
 }
 
+TEST(BundledScenarios, ObstaclesKeepsTheCertifiedClearanceInFlight) {
+  const json s = run_scenario("obstacles.yaml", 0);
+  expect_all_passed(s);
+  check_against_log(s, "crazyflie");
+  const json& v = vehicle(s, "crazyflie");
+  // The plan certifies the centre's distance; the sphere's is that minus the radius (66 mm),
+  // and the flight departs from the plan by at most its maximum position error.
+  const double flown = v["metrics"]["min_obstacle_clearance_m"].get<double>();
+  const double certified = v["plan"]["clearance_lower_m"].get<double>() - 0.066;
+  const double error = v["metrics"]["max_position_error_m"].get<double>();
+  EXPECT_GE(v["plan"]["clearance_lower_m"].get<double>(), 0.15);
+  EXPECT_NEAR(flown, certified, error + 1e-6);
+}
+
 TEST(BundledScenarios, BrokenVariantsFailWithAReason) {
   for (const char* file : {"broken/aggressive-tracking-slow-motor.yaml",
                            "broken/window-sequenced-narrow.yaml",
-                           "broken/window-tracked-narrow.yaml"}) {
+                           "broken/window-tracked-narrow.yaml",
+                           "broken/obstacles-slow-motor.yaml"}) {
     SCOPED_TRACE(file);
     std::string output;
     const json s = run_scenario(file, 3, &output);
