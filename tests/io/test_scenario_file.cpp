@@ -126,7 +126,8 @@ TEST(ScenarioFile, MaxTiltCriterionInDegrees) {
 }
 
 TEST(ScenarioFile, EveryBundledScenarioReads) {
-  for (const char* f : {"aggressive-tracking.yaml", "window-sequenced.yaml", "window-tracked.yaml", "obstacles.yaml"}) {
+  for (const char* f : {"aggressive-tracking.yaml", "window-sequenced.yaml", "window-tracked.yaml", "obstacles.yaml",
+                        "pico.yaml"}) {
     SCOPED_TRACE(f);
     EXPECT_NO_THROW(io::read_scenario(std::string(FLATFLIGHT_SOURCE_DIR) + "/scenarios/" + f));
   }

@@ -164,11 +164,24 @@ TEST(BundledScenarios, ObstaclesKeepsTheCertifiedClearanceInFlight) {
   EXPECT_NEAR(flown, certified, error + 1e-6);
 }
 
+TEST(BundledScenarios, PicoAtTopSpeedInsideItsBasin) {
+  const json s = run_scenario("pico.yaml", 0);
+  expect_all_passed(s);
+  for (const char* v : {"pico", "crazyflie", "hummingbird"}) check_against_log(s, v);
+  const json& p = vehicle(s, "pico")["metrics"];
+  EXPECT_GE(p["max_speed_mps"].get<double>(), 5.9);
+  EXPECT_DOUBLE_EQ(p["basin_guaranteed_fraction"].get<double>(), 1.0);
+  // The same kick in body rate: the pico saturates least.
+  EXPECT_LT(p["saturation_time_s"].get<double>(),
+            vehicle(s, "crazyflie")["metrics"]["saturation_time_s"].get<double>());
+}
+
 TEST(BundledScenarios, BrokenVariantsFailWithAReason) {
   for (const char* file : {"broken/aggressive-tracking-slow-motor.yaml",
                            "broken/window-sequenced-narrow.yaml",
                            "broken/window-tracked-narrow.yaml",
-                           "broken/obstacles-slow-motor.yaml"}) {
+                           "broken/obstacles-slow-motor.yaml",
+                           "broken/pico-beyond-thrust.yaml"}) {
     SCOPED_TRACE(file);
     std::string output;
     const json s = run_scenario(file, 3, &output);
