@@ -43,7 +43,8 @@ class Progress {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     if (elapsed < 1.0 && fraction < 1.0) return;
     const int width = 40, filled = static_cast<int>(fraction * width);
-    std::fprintf(stderr, "\r[%s%s] %3d%%", std::string(static_cast<std::size_t>(filled), '#').c_str(),
+    std::fprintf(stderr, "\r[%s%s] %3d%%",
+                 std::string(static_cast<std::size_t>(filled), '#').c_str(),
                  std::string(static_cast<std::size_t>(width - filled), ' ').c_str(),
                  static_cast<int>(fraction * 100.0 + 0.5));
     shown_ = true;
@@ -81,19 +82,18 @@ int cmd_run(const Arguments& argv) {
   const sim::ScenarioResult result = sim::run_scenario(scenario, options);
   io::write_run(out_dir, scenario, result);
 
-  std::printf("scenario %s: %zu vehicle%s, %s s\n", scenario.name.c_str(),
-              scenario.vehicles.size(), scenario.vehicles.size() == 1 ? "" : "s",
-              g(scenario.settings.duration).c_str());
+  std::printf("scenario %s: %zu vehicle%s, %s s\n", scenario.name.c_str(), scenario.vehicles.size(),
+              scenario.vehicles.size() == 1 ? "" : "s", g(scenario.settings.duration).c_str());
   constexpr double kDeg = 180.0 / std::numbers::pi;
   for (const sim::VehicleOutcome& v : result.vehicles) {
     const sim::VehicleMetrics& m = v.metrics;
-    std::printf("  %s: RMS position error %s m (t = %s..%s s), max %s m, max tilt %s deg, max "
-                "speed %s m/s, saturated %s s, %s\n",
-                v.name.c_str(), g(m.rms_position_error).c_str(), g(m.tracking_start).c_str(),
-                g(m.tracking_end).c_str(), g(m.max_position_error).c_str(),
-                g(m.max_tilt * kDeg).c_str(), g(m.max_speed).c_str(), g(m.saturation_time).c_str(),
-                m.recovered ? ("recovered at t = " + g(m.recovery_time) + " s").c_str()
-                            : "not recovered");
+    std::printf(
+        "  %s: RMS position error %s m (t = %s..%s s), max %s m, max tilt %s deg, max "
+        "speed %s m/s, saturated %s s, %s\n",
+        v.name.c_str(), g(m.rms_position_error).c_str(), g(m.tracking_start).c_str(),
+        g(m.tracking_end).c_str(), g(m.max_position_error).c_str(), g(m.max_tilt * kDeg).c_str(),
+        g(m.max_speed).c_str(), g(m.saturation_time).c_str(),
+        m.recovered ? ("recovered at t = " + g(m.recovery_time) + " s").c_str() : "not recovered");
     if (m.min_window_clearance) {
       std::printf("    window clearance (box to frame, every physics step): %s m at t = %s s\n",
                   g(*m.min_window_clearance).c_str(), g(m.min_window_clearance_time).c_str());
@@ -111,8 +111,15 @@ int cmd_run(const Arguments& argv) {
     }
   }
   for (const sim::CriterionResult& c : result.criteria) {
-    std::printf("  [%s] %s: %s\n", c.passed ? "pass" : "FAIL", c.name.c_str(),
-                c.defined ? g(c.value).c_str() : "not measured");
+    std::string value = "not measured";
+    if (c.defined) {
+      const bool ratio = c.criterion.ratio_to >= 0;
+      const char* unit = ratio ? "" : sim::metric_unit(c.criterion.metric);
+      value = g(c.value) + (*unit ? std::string(" ") + unit : std::string());
+      if (!ratio && c.criterion.metric == sim::Metric::kMaxTilt)
+        value += " (" + g(c.value * kDeg) + " deg)";
+    }
+    std::printf("  [%s] %s: %s\n", c.passed ? "pass" : "FAIL", c.name.c_str(), value.c_str());
   }
   std::printf("outputs: %s/{vehicles/*.csv, summary.json, world.json}\n", out_dir.string().c_str());
   const int report = write_run_report("run", out_dir);

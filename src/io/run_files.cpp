@@ -31,11 +31,16 @@ const char* series_of(sim::Metric m) {
   switch (m) {
     case sim::Metric::kRmsPositionError:
     case sim::Metric::kMaxPositionError:
-    case sim::Metric::kFinalPositionError: return "position_error";
-    case sim::Metric::kMaxTilt: return "tilt";
-    case sim::Metric::kMaxBodyRate: return "body_rate";
-    case sim::Metric::kMaxSpeed: return "speed";
-    default: return "";
+    case sim::Metric::kFinalPositionError:
+      return "position_error";
+    case sim::Metric::kMaxTilt:
+      return "tilt";
+    case sim::Metric::kMaxBodyRate:
+      return "body_rate";
+    case sim::Metric::kMaxSpeed:
+      return "speed";
+    default:
+      return "";
   }
 }
 
@@ -146,10 +151,11 @@ std::string run_summary_json(const sim::Scenario& sc, const sim::ScenarioResult&
   }
   json contacts = json::array();
   for (const sim::Collision& c : r.simulation.collisions) {
-    contacts.push_back({{"time", c.time},
-                        {"vehicles", json::array({sc.vehicles[static_cast<std::size_t>(c.a)].name,
-                                                  sc.vehicles[static_cast<std::size_t>(c.b)].name})},
-                        {"relative_speed", c.relative_speed}});
+    contacts.push_back(
+        {{"time", c.time},
+         {"vehicles", json::array({sc.vehicles[static_cast<std::size_t>(c.a)].name,
+                                   sc.vehicles[static_cast<std::size_t>(c.b)].name})},
+         {"relative_speed", c.relative_speed}});
   }
   json s = {{"format", "flatflight-run-summary"},
             {"version", 1},

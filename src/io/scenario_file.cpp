@@ -197,9 +197,9 @@ int window_index(const Map& m, const std::string& key, const Context& c) {
 sim::ControllerSpec controller_from(const Map& m) {
   sim::ControllerSpec c;
   using T = sim::ScenarioControllerType;
-  c.type = m.choice<T>("type", {{"geometric", T::kGeometric}, {"hover", T::kHover},
-                                {"attitude", T::kAttitude}},
-                       T::kGeometric);
+  c.type = m.choice<T>(
+      "type", {{"geometric", T::kGeometric}, {"hover", T::kHover}, {"attitude", T::kAttitude}},
+      T::kGeometric);
   using F = control::AttitudeErrorForm;
   c.options.error_form =
       m.choice<F>("attitude_error", {{"vee", F::kVee}, {"rodrigues", F::kRodrigues}}, F::kVee);
@@ -271,8 +271,10 @@ sim::ReferenceSpec target_from(const YAML::Node& node, const std::string& field,
   using K = sim::ReferenceSpec::Kind;
   if (node.IsScalar()) {
     const std::string w = node.Scalar();
-    if (w == "plan") r.kind = K::kPlan;
-    else if (w == "window_passage") r.kind = K::kWindowPassage;
+    if (w == "plan")
+      r.kind = K::kPlan;
+    else if (w == "window_passage")
+      r.kind = K::kWindowPassage;
     else
       throw InputError(field, "expected plan, window_passage or a mapping, got '" + w + "'",
                        c.source, line_of(node));
@@ -299,8 +301,8 @@ sim::ReferenceSpec target_from(const YAML::Node& node, const std::string& field,
     }
   } else if (m.has("analytic")) {
     r.kind = K::kAnalytic;
-    const Map a = m.map("analytic", {"kind", "radius", "period", "centre", "duration",
-                                     "time_scale", "yaw"});
+    const Map a =
+        m.map("analytic", {"kind", "radius", "period", "centre", "duration", "time_scale", "yaw"});
     r.analytic = analytic_from(a, &r.analytic_duration);
   } else {
     r.kind = K::kAttitude;
@@ -409,8 +411,8 @@ sim::VehicleSpec vehicle_from(const Map& m, const Context& c) {
     v.start.velocity = s.vec3_or("velocity", v.start.velocity);
     v.start.omega_B = s.vec3_or("omega", v.start.omega_B);
     if (s.has("attitude"))
-      v.start.R_WB = attitude_from(
-          s.map("attitude", {"roll_deg", "pitch_deg", "yaw_deg", "quaternion"}));
+      v.start.R_WB =
+          attitude_from(s.map("attitude", {"roll_deg", "pitch_deg", "yaw_deg", "quaternion"}));
     v.start_on_reference = s.boolean_or("on_reference", false);
   }
   if (m.has("plan")) {
@@ -421,9 +423,10 @@ sim::VehicleSpec vehicle_from(const Map& m, const Context& c) {
   if (m.has("phases") == (m.has("reference") || m.has("controller"))) {
     m.fail(m.field(), "give either reference and controller, or phases", m.node());
   }
-  const std::set<std::string> controller_keys = {"type", "attitude_error", "gains", "feed_forward",
-                                                 "motor_lag_compensation", "attitude_priority",
-                                                 "rate"};
+  const std::set<std::string> controller_keys = {
+      "type",         "attitude_error",         "gains",
+      "feed_forward", "motor_lag_compensation", "attitude_priority",
+      "rate"};
   if (m.has("controller")) {
     const Map cm = m.map("controller", controller_keys);
     v.controller = controller_from(cm);
@@ -445,10 +448,10 @@ sim::VehicleSpec vehicle_from(const Map& m, const Context& c) {
       }
       p.target = target_from(pm.required("target"), pm.path("target"), c);
       if (pm.has("until")) {
-        p.until = until_from(pm.map("until", {"time", "position_reached", "attitude_reached",
-                                              "window_crossed", "speed_below", "speed_above",
-                                              "timeout"}),
-                             c);
+        p.until =
+            until_from(pm.map("until", {"time", "position_reached", "attitude_reached",
+                                        "window_crossed", "speed_below", "speed_above", "timeout"}),
+                       c);
       }
       v.phases.push_back(p);
     }
@@ -480,13 +483,15 @@ sim::Scenario parse_scenario_yaml(std::string_view text, const std::string& sour
   } catch (const YAML::Exception& e) {
     throw InputError("yaml", e.msg, source, e.mark.line >= 0 ? e.mark.line + 1 : 0);
   }
-  if (!root.IsMap()) throw InputError("format", "expected a mapping with format: flatflight-scenario", source, 1);
+  if (!root.IsMap())
+    throw InputError("format", "expected a mapping with format: flatflight-scenario", source, 1);
   const Map m(root, "", source,
               {"format", "version", "name", "description", "settings", "world", "disturbances",
                "contact", "vehicles", "criteria"});
   if (m.word("format") != "flatflight-scenario")
     m.fail_key("format", "expected flatflight-scenario, got '" + m.word("format") + "'");
-  if (m.word("version") != "1") m.fail_key("version", "expected 1, got '" + m.word("version") + "'");
+  if (m.word("version") != "1")
+    m.fail_key("version", "expected 1, got '" + m.word("version") + "'");
 
   sim::Scenario sc;
   sc.source = source;
@@ -559,7 +564,8 @@ sim::Scenario parse_scenario_yaml(std::string_view text, const std::string& sour
     const Map d = m.map("disturbances", {"impulses"});
     const auto imps = list_at(d, "impulses");
     for (std::size_t i = 0; i < imps.size(); ++i) {
-      const Map im(imps[i], item(d, "impulses", i), source, {"time", "vehicle", "linear", "angular"});
+      const Map im(imps[i], item(d, "impulses", i), source,
+                   {"time", "vehicle", "linear", "angular"});
       sim::Impulse imp;
       imp.time = im.non_negative("time", 0.0);
       imp.agent = vehicle_index(im, "vehicle", ctx);

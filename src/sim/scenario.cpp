@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <sstream>
 
 #include "flatflight/control/attitude.hpp"
@@ -45,18 +46,29 @@ std::string g(double v) {
   return ss.str();
 }
 
-double tilt_of(const Matrix3d& R) { return std::acos(std::clamp(R(2, 2), -1.0, 1.0)); }
+double tilt_of(const Matrix3d& R) {
+  return std::acos(std::clamp(R(2, 2), -1.0, 1.0));
+}
 
 // The diagnostic columns every vehicle's log carries (docs/scenarios.md).
 const std::vector<std::string>& diagnostic_names() {
   static const std::vector<std::string> names = {
-      "phase",   "x_ref",          "y_ref",          "z_ref",           "vx_ref",
-      "vy_ref",  "vz_ref",         "yaw_ref",        "position_error",  "attitude_error",
-      "tracking_margin", "attitude_margin"};
+      "phase",          "x_ref",          "y_ref",           "z_ref",
+      "vx_ref",         "vy_ref",         "vz_ref",          "yaw_ref",
+      "position_error", "attitude_error", "tracking_margin", "attitude_margin"};
   return names;
 }
-enum Column { kPhase, kXRef, kVxRef = 4, kYawRef = 7, kPositionError, kAttitudeError,
-              kTrackingMargin, kAttitudeMargin, kColumns };
+enum Column {
+  kPhase,
+  kXRef,
+  kVxRef = 4,
+  kYawRef = 7,
+  kPositionError,
+  kAttitudeError,
+  kTrackingMargin,
+  kAttitudeMargin,
+  kColumns
+};
 
 // Everything one vehicle's phases need at run time.
 struct VehicleRun {
@@ -81,8 +93,7 @@ control::Reference hold_reference(const flatness::FlatOutput& f) {
   return control::Reference::hover(f.position, f.yaw);
 }
 
-control::Reference flat_reference(const flatness::FlatOutput& flat,
-                                  const model::Vehicle& vehicle) {
+control::Reference flat_reference(const flatness::FlatOutput& flat, const model::Vehicle& vehicle) {
   flatness::FlatState s;
   if (flatness::flat_state(flat, vehicle, s) == flatness::Singularity::kNone) {
     return control::reference_from_flat_state(s);
@@ -116,12 +127,15 @@ control::AnyController make_law(const model::Vehicle& v, const ControllerSpec& c
   return control::GeometricController(v, c.gains, c.options);
 }
 
-std::string vehicle_field(std::size_t i) { return "vehicles[" + std::to_string(i) + "]"; }
+std::string vehicle_field(std::size_t i) {
+  return "vehicles[" + std::to_string(i) + "]";
+}
 
 // The reference function of a target, at run time t; phase_start gives the phase's start.
-std::function<control::Reference(double)> make_reference(
-    const ReferenceSpec& r, const VehicleRun& run, const std::string& field,
-    std::function<double()> phase_start) {
+std::function<control::Reference(double)> make_reference(const ReferenceSpec& r,
+                                                         const VehicleRun& run,
+                                                         const std::string& field,
+                                                         std::function<double()> phase_start) {
   using K = ReferenceSpec::Kind;
   const model::Vehicle& vehicle = run.vehicle;
   switch (r.kind) {
@@ -236,13 +250,20 @@ void monitor(VehicleRun& run, const Geometry& geo, const planning::VehicleShape&
 double metric_value(const VehicleMetrics& m, Metric metric, bool* defined) {
   *defined = true;
   switch (metric) {
-    case Metric::kRmsPositionError: return m.rms_position_error;
-    case Metric::kMaxPositionError: return m.max_position_error;
-    case Metric::kFinalPositionError: return m.final_position_error;
-    case Metric::kMaxTilt: return m.max_tilt;
-    case Metric::kMaxBodyRate: return m.max_body_rate;
-    case Metric::kMaxSpeed: return m.max_speed;
-    case Metric::kSaturationTime: return m.saturation_time;
+    case Metric::kRmsPositionError:
+      return m.rms_position_error;
+    case Metric::kMaxPositionError:
+      return m.max_position_error;
+    case Metric::kFinalPositionError:
+      return m.final_position_error;
+    case Metric::kMaxTilt:
+      return m.max_tilt;
+    case Metric::kMaxBodyRate:
+      return m.max_body_rate;
+    case Metric::kMaxSpeed:
+      return m.max_speed;
+    case Metric::kSaturationTime:
+      return m.saturation_time;
     case Metric::kRecovered:
       *defined = m.recovered;
       return m.recovered ? m.recovery_time : 0.0;
@@ -252,8 +273,10 @@ double metric_value(const VehicleMetrics& m, Metric metric, bool* defined) {
     case Metric::kMinObstacleClearance:
       *defined = m.min_obstacle_clearance.has_value();
       return m.min_obstacle_clearance.value_or(0.0);
-    case Metric::kMinTrackingMargin: return m.min_tracking_margin;
-    case Metric::kBasinGuaranteedFraction: return m.basin_guaranteed_fraction;
+    case Metric::kMinTrackingMargin:
+      return m.min_tracking_margin;
+    case Metric::kBasinGuaranteedFraction:
+      return m.basin_guaranteed_fraction;
   }
   return 0.0;
 }
@@ -263,7 +286,9 @@ VehicleMetrics measure(const Log& log, const VehicleRun& run, double log_period)
   const std::size_t n = log.samples.size();
   const std::size_t cols = log.diagnostic_names.size();
   if (n == 0) return m;
-  auto diag = [&](std::size_t i, int c) { return log.diagnostics[i * cols + static_cast<std::size_t>(c)]; };
+  auto diag = [&](std::size_t i, int c) {
+    return log.diagnostics[i * cols + static_cast<std::size_t>(c)];
+  };
   double sum = 0.0;
   long count = 0;
   long guaranteed = 0;
@@ -292,7 +317,8 @@ VehicleMetrics measure(const Log& log, const VehicleRun& run, double log_period)
     for (int r = 0; r < v.rotor_count(); ++r) {
       const double w = s.rotor_setpoints[r];
       const double span = v.rotor(r).max_speed - v.rotor(r).min_speed;
-      if (w >= v.rotor(r).max_speed - 1e-9 * span || (v.rotor(r).min_speed > 0.0 && w <= v.rotor(r).min_speed + 1e-9 * span))
+      if (w >= v.rotor(r).max_speed - 1e-9 * span ||
+          (v.rotor(r).min_speed > 0.0 && w <= v.rotor(r).min_speed + 1e-9 * span))
         saturated = true;
     }
     if (saturated) m.saturation_time += log_period;
@@ -333,9 +359,12 @@ VehicleMetrics measure(const Log& log, const VehicleRun& run, double log_period)
 
 const char* to_string(ScenarioControllerType type) {
   switch (type) {
-    case ScenarioControllerType::kGeometric: return "geometric";
-    case ScenarioControllerType::kHover: return "hover";
-    case ScenarioControllerType::kAttitude: return "attitude";
+    case ScenarioControllerType::kGeometric:
+      return "geometric";
+    case ScenarioControllerType::kHover:
+      return "hover";
+    case ScenarioControllerType::kAttitude:
+      return "attitude";
   }
   return "geometric";
 }
@@ -401,7 +430,8 @@ void validate(const Scenario& sc) {
     const Criterion& c = sc.criteria[k];
     const std::string f = "criteria[" + std::to_string(k) + "]";
     const int n = static_cast<int>(sc.vehicles.size());
-    if (c.vehicle < 0 || c.vehicle >= n) throw InputError(f + ".vehicle", "no such vehicle", sc.source);
+    if (c.vehicle < 0 || c.vehicle >= n)
+      throw InputError(f + ".vehicle", "no such vehicle", sc.source);
     if (c.ratio_to >= n) throw InputError(f + ".ratio_to", "no such vehicle", sc.source);
     if (!c.max && !c.min) throw InputError(f, "needs max or min", sc.source);
   }
@@ -476,7 +506,8 @@ ScenarioResult run_scenario(const Scenario& sc, const ScenarioRunOptions& option
     std::vector<control::Phase> seq_phases;
     for (std::size_t p = 0; p < phases.size(); ++p) {
       const PhaseSpec& ph = phases[p];
-      const std::string pf = spec.phases.empty() ? field : field + ".phases[" + std::to_string(p) + "]";
+      const std::string pf =
+          spec.phases.empty() ? field : field + ".phases[" + std::to_string(p) + "]";
       auto start = [holder]() { return *holder ? (*holder)->phase_start_time() : 0.0; };
       auto ref = make_reference(ph.target, run, pf + ".target", start);
       run.references.push_back(ref);
@@ -494,8 +525,8 @@ ScenarioResult run_scenario(const Scenario& sc, const ScenarioRunOptions& option
     run.sequencer = std::make_shared<control::Sequencer>(std::move(seq_phases));
     *holder = run.sequencer.get();
 
-    Agent a{run.vehicle, spec.start, control::AnyController{}, {}, spec.control_rate, {}, {}, {},
-            {}};
+    Agent a{run.vehicle, spec.start, control::AnyController{}, {}, spec.control_rate, {}, {},
+            {},          {}};
     if (spec.start_on_reference) {
       const control::Reference r0 = run.references.front()(0.0);
       a.initial.position = r0.flat.position;
@@ -603,12 +634,14 @@ ScenarioResult run_scenario(const Scenario& sc, const ScenarioRunOptions& option
       value = defined ? value / base : 0.0;
       what += " / " + other.name + "'s";
     }
+    // Stated the way a reader states them: angles in degrees, a ratio without a unit.
+    const bool angle = c.metric == Metric::kMaxTilt && c.ratio_to < 0;
+    const double k = angle ? 180.0 / std::numbers::pi : 1.0;
+    const std::string unit = c.ratio_to >= 0 ? ""
+                             : angle         ? " deg"
+                                             : " " + std::string(metric_unit(c.metric));
     r.name = c.name;
     if (r.name.empty()) {
-      // Angles in degrees, the way a reader states them.
-      const bool angle = c.metric == Metric::kMaxTilt && c.ratio_to < 0;
-      const double k = angle ? 180.0 / 3.14159265358979323846 : 1.0;
-      const std::string unit = angle ? " deg" : "";
       r.name = what;
       if (c.min) r.name += " >= " + g(*c.min * k) + unit;
       if (c.max) r.name += std::string(c.min ? " and" : "") + " <= " + g(*c.max * k) + unit;
@@ -622,10 +655,6 @@ ScenarioResult run_scenario(const Scenario& sc, const ScenarioRunOptions& option
                                                  : std::string("no window or obstacle in reach")) +
                  ")";
     } else if (!r.passed) {
-      const bool angle = c.metric == Metric::kMaxTilt && c.ratio_to < 0;
-      const double k = angle ? 180.0 / 3.14159265358979323846 : 1.0;
-      const std::string unit =
-          c.ratio_to >= 0 ? "" : angle ? " deg" : " " + std::string(metric_unit(c.metric));
       r.reason = r.name + ": " + what + " = " + g(value * k) + unit + ", " +
                  (c.max && value > *c.max ? "above the maximum " + g(*c.max * k)
                                           : "below the minimum " + g(*c.min * k)) +

@@ -85,8 +85,9 @@ TEST(ScenarioFile, ErrorsNameFileLineAndKey) {
 
   t = kMinimal;
   t.replace(t.find("[0, 0, 1]"), 9, "[0, nan, 1]");
-  EXPECT_EQ(error_of(t),
-            "s.yaml:7: vehicles[0].reference.hover.position[1]: expected a finite number, got 'nan'");
+  EXPECT_EQ(
+      error_of(t),
+      "s.yaml:7: vehicles[0].reference.hover.position[1]: expected a finite number, got 'nan'");
 
   t = kMinimal;
   t.replace(t.find("version: 1"), 10, "version: 2");
@@ -101,13 +102,16 @@ TEST(ScenarioFile, ErrorsNameFileLineAndKey) {
       << error_of(t);
 
   t = kMinimal + "criteria:\n  - {vehicle: a, metric: max_speed, max_deg: 1}\n";
-  EXPECT_EQ(error_of(t), "s.yaml:9: criteria[0].max_deg: only for angles (max_tilt); use max or min");
+  EXPECT_EQ(error_of(t),
+            "s.yaml:9: criteria[0].max_deg: only for angles (max_tilt); use max or min");
 
   t = kMinimal;
   t.replace(t.find("    reference"), 0, "    phases: []\n");
   EXPECT_EQ(error_of(t), "s.yaml:4: vehicles[0]: give either reference and controller, or phases");
 
-  t = kMinimal + "world:\n  windows:\n    w: {centre: [1, 0, 1], normal: [1, 0, 0], long_axis: [0, 1, 0], long_side: 0.1, short_side: 0.3}\n";
+  t = kMinimal +
+      "world:\n  windows:\n    w: {centre: [1, 0, 1], normal: [1, 0, 0], long_axis: [0, 1, 0], "
+      "long_side: 0.1, short_side: 0.3}\n";
   EXPECT_NE(error_of(t).find("s.yaml:10: world.windows.w.long_side"), std::string::npos)
       << error_of(t);
 
@@ -126,8 +130,8 @@ TEST(ScenarioFile, MaxTiltCriterionInDegrees) {
 }
 
 TEST(ScenarioFile, EveryBundledScenarioReads) {
-  for (const char* f : {"aggressive-tracking.yaml", "window-sequenced.yaml", "window-tracked.yaml", "obstacles.yaml",
-                        "pico.yaml"}) {
+  for (const char* f : {"aggressive-tracking.yaml", "window-sequenced.yaml", "window-tracked.yaml",
+                        "obstacles.yaml", "pico.yaml"}) {
     SCOPED_TRACE(f);
     EXPECT_NO_THROW(io::read_scenario(std::string(FLATFLIGHT_SOURCE_DIR) + "/scenarios/" + f));
   }

@@ -177,11 +177,10 @@ TEST(BundledScenarios, PicoAtTopSpeedInsideItsBasin) {
 }
 
 TEST(BundledScenarios, BrokenVariantsFailWithAReason) {
-  for (const char* file : {"broken/aggressive-tracking-slow-motor.yaml",
-                           "broken/window-sequenced-narrow.yaml",
-                           "broken/window-tracked-narrow.yaml",
-                           "broken/obstacles-slow-motor.yaml",
-                           "broken/pico-beyond-thrust.yaml"}) {
+  for (const char* file :
+       {"broken/aggressive-tracking-slow-motor.yaml", "broken/window-sequenced-narrow.yaml",
+        "broken/window-tracked-narrow.yaml", "broken/obstacles-slow-motor.yaml",
+        "broken/pico-beyond-thrust.yaml"}) {
     SCOPED_TRACE(file);
     std::string output;
     const json s = run_scenario(file, 3, &output);

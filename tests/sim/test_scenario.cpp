@@ -14,7 +14,8 @@ namespace {
 using namespace flatflight;
 using Eigen::Vector3d;
 
-sim::VehicleSpec hovering(const std::string& name, const Vector3d& at, const std::string& preset = "crazyflie") {
+sim::VehicleSpec hovering(const std::string& name, const Vector3d& at,
+                          const std::string& preset = "crazyflie") {
   sim::VehicleSpec v;
   v.name = name;
   v.preset = preset;

@@ -44,12 +44,12 @@ struct ControllerSpec {
 // What a controller tracks.
 struct ReferenceSpec {
   enum class Kind {
-    kHover,           // hold `position` at `yaw`
-    kTrajectory,      // `trajectory` (x, y, z[, yaw]) through the flatness map, held at its end
-    kAnalytic,        // `analytic` (flatness/references.hpp) through the flatness map
-    kPlan,            // the vehicle's plan (VehicleSpec::plan)
-    kAttitude,        // hold `attitude` with collective `thrust`
-    kWindowPassage,   // the attitude and thrust of the plan's window passage
+    kHover,          // hold `position` at `yaw`
+    kTrajectory,     // `trajectory` (x, y, z[, yaw]) through the flatness map, held at its end
+    kAnalytic,       // `analytic` (flatness/references.hpp) through the flatness map
+    kPlan,           // the vehicle's plan (VehicleSpec::plan)
+    kAttitude,       // hold `attitude` with collective `thrust`
+    kWindowPassage,  // the attitude and thrust of the plan's window passage
   };
   Kind kind = Kind::kHover;
   Vector3d position = Vector3d::Zero();  // m (kHover)
@@ -63,9 +63,9 @@ struct ReferenceSpec {
 
 // When a phase ends (control::SwitchCondition, plus the window's plane).
 struct UntilSpec {
-  control::SwitchCondition condition;   // kNever, kDuration, kPositionReached, ...
-  int window = -1;                      // >= 0: the plane of world.windows[window] ...
-  double window_offset = 0.0;           // ... moved this far along its normal (m), crossed
+  control::SwitchCondition condition;  // kNever, kDuration, kPositionReached, ...
+  int window = -1;                     // >= 0: the plane of world.windows[window] ...
+  double window_offset = 0.0;          // ... moved this far along its normal (m), crossed
 };
 
 struct PhaseSpec {
@@ -85,9 +85,9 @@ struct PlanSpec {
 
 struct VehicleSpec {
   std::string name;
-  std::string preset;            // for the report's drawing; empty when given in full
-  model::VehicleParams params;   // with overrides applied
-  model::State start;            // rotor speeds at hover unless given
+  std::string preset;               // for the report's drawing; empty when given in full
+  model::VehicleParams params;      // with overrides applied
+  model::State start;               // rotor speeds at hover unless given
   bool start_on_reference = false;  // start in the reference's state at t = 0 (flatness map)
   std::optional<PlanSpec> plan;
   // One controller on one reference, or (phases not empty) the sequenced phases.
@@ -96,8 +96,8 @@ struct VehicleSpec {
   std::vector<PhaseSpec> phases;
   double control_rate = kDefaultControlRate;  // Hz
   // recovered: from some time to the end, within these of the final reference.
-  double recovery_position = 0.1;  // m
-  double recovery_speed = 0.2;     // m/s
+  double recovery_position = 0.1;              // m
+  double recovery_speed = 0.2;                 // m/s
   double recovery_tilt = 0.17453292519943295;  // rad (10 degrees)
 };
 
@@ -109,22 +109,22 @@ struct ScenarioWindow {
 struct ScenarioWorld {
   std::optional<planning::World> obstacles;  // bounds and obstacles, when given
   std::vector<ScenarioWindow> windows;
-  bool ground = true;         // the plane z = ground_height
-  double ground_height = 0.0; // m
+  bool ground = true;          // the plane z = ground_height
+  double ground_height = 0.0;  // m
 };
 
 enum class Metric {
-  kRmsPositionError,      // m, over the reference's tracking span (see VehicleMetrics)
-  kMaxPositionError,      // m, over the whole run
-  kFinalPositionError,    // m, last sample
-  kMaxTilt,               // rad
-  kMaxBodyRate,           // rad/s
-  kMaxSpeed,              // m/s
-  kSaturationTime,        // s with a rotor set-point at its limit
-  kRecovered,             // s: when the vehicle recovered (criterion max: by then)
-  kMinWindowClearance,    // m, box to every window's frame, every physics step
-  kMinObstacleClearance,  // m, sphere to every obstacle, every physics step
-  kMinTrackingMargin,     // (rad/s)^2, the tracking basin inequality's margin
+  kRmsPositionError,         // m, over the reference's tracking span (see VehicleMetrics)
+  kMaxPositionError,         // m, over the whole run
+  kFinalPositionError,       // m, last sample
+  kMaxTilt,                  // rad
+  kMaxBodyRate,              // rad/s
+  kMaxSpeed,                 // m/s
+  kSaturationTime,           // s with a rotor set-point at its limit
+  kRecovered,                // s: when the vehicle recovered (criterion max: by then)
+  kMinWindowClearance,       // m, box to every window's frame, every physics step
+  kMinObstacleClearance,     // m, sphere to every obstacle, every physics step
+  kMinTrackingMargin,        // (rad/s)^2, the tracking basin inequality's margin
   kBasinGuaranteedFraction,  // fraction of samples inside the tracking guarantee
 };
 // "rms_position_error", ...; metric_from_name throws InputError(field) listing the names.
@@ -164,17 +164,17 @@ void validate(const Scenario& scenario);
 
 // Per vehicle, from the log samples (log_rate) unless stated.
 struct VehicleMetrics {
-  double rms_position_error = 0.0;  // m, over [tracking_start, tracking_end]
+  double rms_position_error = 0.0;                  // m, over [tracking_start, tracking_end]
   double tracking_start = 0.0, tracking_end = 0.0;  // s
-  double max_position_error = 0.0;  // m, whole run
+  double max_position_error = 0.0;                  // m, whole run
   double max_position_error_time = 0.0;
   double final_position_error = 0.0;
-  double max_tilt = 0.0;       // rad
-  double max_body_rate = 0.0;  // rad/s
-  double max_speed = 0.0;      // m/s
+  double max_tilt = 0.0;         // rad
+  double max_body_rate = 0.0;    // rad/s
+  double max_speed = 0.0;        // m/s
   double saturation_time = 0.0;  // s: samples with a rotor at its limit x the log period
   bool recovered = false;
-  double recovery_time = 0.0;    // s, when recovered
+  double recovery_time = 0.0;  // s, when recovered
   // Box of the airframe to the windows' frames, sphere to the obstacles: every physics step.
   std::optional<double> min_window_clearance, min_obstacle_clearance;  // m
   double min_window_clearance_time = 0.0, min_obstacle_clearance_time = 0.0;
