@@ -66,7 +66,7 @@ int cmd_run(const Arguments& argv) {
     std::printf("%s", format_help("flatflight run SCENARIO --out DIR [options]",
                                   "Flies a scenario file (vehicles, controllers or sequenced "
                                   "phases, the world, criteria; docs/scenarios.md) and checks "
-                                  "its pass criteria. Writes DIR/vehicles/NAME.csv, "
+                                  "its pass criteria. Writes DIR/log-NAME.csv, "
                                   "DIR/summary.json, DIR/world.json and DIR/report.html. Exit 0 "
                                   "when every criterion passed, 3 when one failed.",
                                   kSpecs)
@@ -76,11 +76,17 @@ int cmd_run(const Arguments& argv) {
   if (args.positionals().size() != 1) throw UsageError("expected one SCENARIO file (see --help)");
   const std::filesystem::path out_dir = args.string("out");
   const sim::Scenario scenario = io::read_scenario(args.positionals()[0]);
+  // Refuses an output folder that cannot be replaced as a whole before any work.
+  std::vector<std::string> names = io::run_file_names(scenario);
+  names.push_back("report.html");
+  io::OutputSet outputs(out_dir, names, {.inputs = {args.positionals()[0]}, .field = "--out"});
   Progress progress(!args.has("quiet"));
   sim::ScenarioRunOptions options;
   options.progress = [&progress](double f) { progress(f); };
   const sim::ScenarioResult result = sim::run_scenario(scenario, options);
-  io::write_run(out_dir, scenario, result);
+  io::add_run(outputs, scenario, result);
+  const int report = add_run_report("run", outputs);
+  outputs.commit();
 
   std::printf("scenario %s: %zu vehicle%s, %s s\n", scenario.name.c_str(), scenario.vehicles.size(),
               scenario.vehicles.size() == 1 ? "" : "s", g(scenario.settings.duration).c_str());
@@ -121,8 +127,8 @@ int cmd_run(const Arguments& argv) {
     }
     std::printf("  [%s] %s: %s\n", c.passed ? "pass" : "FAIL", c.name.c_str(), value.c_str());
   }
-  std::printf("outputs: %s/{vehicles/*.csv, summary.json, world.json}\n", out_dir.string().c_str());
-  const int report = write_run_report("run", out_dir);
+  std::printf("outputs: %s/{log-*.csv, summary.json, world.json, report.html}\n",
+              out_dir.string().c_str());
   if (result.simulation.diverged) {
     std::fprintf(stderr, "flatflight run: error: %s (outputs kept up to then)\n",
                  result.simulation.message.c_str());

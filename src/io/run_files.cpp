@@ -4,28 +4,15 @@
 #include <nlohmann/json.hpp>
 
 #include "flatflight/error.hpp"
-#include "flatflight/io/atomic_file.hpp"
+#include "flatflight/io/json_output.hpp"
 #include "flatflight/io/log_csv.hpp"
+#include "flatflight/io/output_set.hpp"
 #include "flatflight/io/world_json.hpp"
 
 namespace flatflight::io {
 namespace {
 
 using nlohmann::json;
-
-// Refuses a non-finite number anywhere in `j` (a summary never holds nan or null for one).
-void require_finite_json(const json& j, const std::string& path) {
-  if (j.is_number_float() && !std::isfinite(j.get<double>())) {
-    throw InputError(path, "is not a finite number");
-  }
-  if (j.is_object()) {
-    for (auto it = j.begin(); it != j.end(); ++it) require_finite_json(*it, path + "." + it.key());
-  }
-  if (j.is_array()) {
-    for (std::size_t i = 0; i < j.size(); ++i)
-      require_finite_json(j[i], path + "[" + std::to_string(i) + "]");
-  }
-}
 
 const char* series_of(sim::Metric m) {
   switch (m) {
@@ -100,7 +87,7 @@ std::string run_log_name(const std::string& vehicle) {
                     c == '-' || c == '_';
     if (!ok) c = '_';
   }
-  return "vehicles/" + s + ".csv";
+  return "log-" + s + ".csv";
 }
 
 std::string run_summary_json(const sim::Scenario& sc, const sim::ScenarioResult& r) {
@@ -176,8 +163,7 @@ std::string run_summary_json(const sim::Scenario& sc, const sim::ScenarioResult&
             {"contacts", contacts}};
   if (r.simulation.diverged) s["message"] = r.simulation.message;
   if (!r.failure.empty()) s["failure"] = r.failure;
-  require_finite_json(s, "summary");
-  return s.dump(2) + "\n";
+  return json_text(s, "summary.json");
 }
 
 std::string run_world_json(const sim::Scenario& sc) {
@@ -186,25 +172,27 @@ std::string run_world_json(const sim::Scenario& sc) {
   return world_json(sc.world.obstacles ? &*sc.world.obstacles : nullptr, windows);
 }
 
-RunFiles write_run(const std::filesystem::path& dir, const sim::Scenario& sc,
-                   const sim::ScenarioResult& r) {
-  // Everything formatted first: a refusal leaves the folder as it was.
-  std::vector<std::string> logs;
-  for (const sim::Log& log : r.simulation.logs) logs.push_back(log_to_csv(log));
-  const std::string summary = run_summary_json(sc, r);
-  const std::string world = run_world_json(sc);
-  RunFiles files;
-  std::filesystem::create_directories(dir / "vehicles");
-  for (std::size_t i = 0; i < logs.size(); ++i) {
-    files.logs.push_back(dir / run_log_name(sc.vehicles[i].name));
-    write_file_atomically(files.logs.back(), logs[i]);
+std::vector<std::string> run_file_names(const sim::Scenario& sc) {
+  std::vector<std::string> names;
+  for (const sim::VehicleSpec& v : sc.vehicles) names.push_back(run_log_name(v.name));
+  names.insert(names.end(), {"world.json", "summary.json"});
+  return names;
+}
+
+void add_run(OutputSet& outputs, const sim::Scenario& sc, const sim::ScenarioResult& r) {
+  for (std::size_t i = 0; i < r.simulation.logs.size(); ++i) {
+    outputs.add_formatted(run_log_name(sc.vehicles[i].name),
+                          [&] { return log_to_csv(r.simulation.logs[i]); });
   }
-  files.world = dir / "world.json";
-  write_file_atomically(files.world, world);
-  // The summary last: it names the logs, so it never points at a log of another run.
-  files.summary = dir / "summary.json";
-  write_file_atomically(files.summary, summary);
-  return files;
+  outputs.add_formatted("world.json", [&] { return run_world_json(sc); });
+  outputs.add_formatted("summary.json", [&] { return run_summary_json(sc, r); });
+}
+
+void write_run(const std::filesystem::path& dir, const sim::Scenario& sc,
+               const sim::ScenarioResult& r) {
+  OutputSet outputs(dir, run_file_names(sc), {.inputs = {}, .field = "dir"});
+  add_run(outputs, sc, r);
+  outputs.commit();
 }
 
 }  // namespace flatflight::io
