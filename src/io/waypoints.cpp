@@ -10,22 +10,30 @@
 #include "flatflight/error.hpp"
 #include "flatflight/io/atomic_file.hpp"
 #include "flatflight/trajectory/derivative_order.hpp"
+#include "world_yaml.hpp"
+#include "yaml_reader.hpp"
 
 namespace flatflight::io {
 namespace {
 
 const char* const kDerivativeNames[] = {"position", "velocity", "acceleration", "jerk"};
 
-int line_of(const YAML::Node& node) {
-  const YAML::Mark m = node.Mark();
-  return m.line >= 0 ? m.line + 1 : 0;
-}
+using detail::line_of;
+using detail::node_text;
+using detail::YamlReader;
 
-std::string node_text(const YAML::Node& node) {
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
-  if (node.IsSequence()) return "a list";
-  if (node.IsMap()) return "a mapping";
-  return "nothing";
+FixedDerivative derivative_from(const YamlReader& r, const YAML::Node& node,
+                                const std::string& field) {
+  if (!node.IsSequence() || node.size() != 3) {
+    r.fail(field, "expected [x, y, z] (~ for a free axis), got " + node_text(node), node);
+  }
+  FixedDerivative f;
+  f.line = line_of(node);
+  for (int d = 0; d < 3; ++d) {
+    if (node[d].IsNull()) continue;
+    f.axes[d] = r.number(node[d], detail::index_field(field, d));
+  }
+  return f;
 }
 
 // The line where a second YAML document starts, 0 when there is none. A line that starts with
@@ -60,71 +68,6 @@ int second_document_line(std::string_view text) {
   return 0;
 }
 
-struct YamlReader {
-  const std::string& source;
-
-  [[noreturn]] void fail(const std::string& field, const std::string& message,
-                         const YAML::Node& node) const {
-    throw InputError(field, message, source, line_of(node));
-  }
-
-  double number(const YAML::Node& node, const std::string& field) const {
-    double v = 0.0;
-    if (!node.IsScalar() || !detail::parse_finite(detail::trim(node.Scalar()), v)) {
-      fail(field, "expected a finite number, got " + node_text(node), node);
-    }
-    return v;
-  }
-
-  std::string word(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsScalar()) fail(field, "expected a word, got " + node_text(node), node);
-    return node.Scalar();
-  }
-
-  // Map entries checked against the allowed keys (and for duplicates).
-  std::vector<std::pair<std::string, YAML::Node>> entries(
-      const YAML::Node& map, const std::string& field, const std::set<std::string>& allowed) const {
-    if (!map.IsMap()) fail(field, "expected a mapping, got " + node_text(map), map);
-    std::vector<std::pair<std::string, YAML::Node>> out;
-    std::set<std::string> seen;
-    for (auto it = map.begin(); it != map.end(); ++it) {
-      if (!it->first.IsScalar()) fail(field, "keys must be words", it->first);
-      const std::string key = it->first.Scalar();
-      const std::string path = field.empty() ? key : field + "." + key;
-      if (!allowed.count(key)) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-        fail(path, "unknown key (expected one of: " + list + ")", it->first);
-      }
-      if (!seen.insert(key).second) fail(path, "given twice", it->first);
-      out.emplace_back(key, it->second);
-    }
-    return out;
-  }
-
-  Eigen::Vector3d position(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsSequence() || node.size() != 3) {
-      fail(field, "expected [x, y, z], got " + node_text(node), node);
-    }
-    Eigen::Vector3d p;
-    for (int d = 0; d < 3; ++d) p[d] = number(node[d], field + "[" + std::to_string(d) + "]");
-    return p;
-  }
-
-  FixedDerivative derivative(const YAML::Node& node, const std::string& field) const {
-    if (!node.IsSequence() || node.size() != 3) {
-      fail(field, "expected [x, y, z] (~ for a free axis), got " + node_text(node), node);
-    }
-    FixedDerivative f;
-    f.line = line_of(node);
-    for (int d = 0; d < 3; ++d) {
-      if (node[d].IsNull()) continue;
-      f.axes[d] = number(node[d], field + "[" + std::to_string(d) + "]");
-    }
-    return f;
-  }
-};
-
 Boundary boundary_from(const YamlReader& r, const YAML::Node& node, const std::string& field) {
   const std::string w = r.word(node, field);
   Boundary b;
@@ -140,8 +83,28 @@ Boundary boundary_from(const YamlReader& r, const YAML::Node& node, const std::s
   return b;
 }
 
-
 }  // namespace
+
+bool WaypointFile::needs_planner() const {
+  if (has_world()) return true;
+  for (const Waypoint& w : waypoints) {
+    if (w.thrust_direction || w.thrust) return true;
+  }
+  return false;
+}
+
+int WaypointFile::line_of(const std::string& field) const {
+  // The last key not after the field that starts it is the longest such key.
+  for (auto it = key_lines.upper_bound(field); it != key_lines.begin();) {
+    --it;
+    const std::string& key = it->first;
+    if (field.compare(0, key.size(), key) == 0 &&
+        (field.size() == key.size() || field[key.size()] == '.' || field[key.size()] == '[')) {
+      return it->second;
+    }
+  }
+  return 0;
+}
 
 const char* derivative_key(int derivative) {
   return derivative >= 0 && derivative < 4 ? kDerivativeNames[derivative] : "derivative";
@@ -182,6 +145,22 @@ void validate(const WaypointFile& f) {
       throw InputError(field + ".yaw", "contradicts yaw mode face_travel", f.source, w.yaw_line);
     }
   }
+  for (std::size_t i = 0; i < f.waypoints.size(); ++i) {
+    const Waypoint& w = f.waypoints[i];
+    const std::string field = "waypoints[" + std::to_string(i) + "]";
+    if (w.thrust && !w.thrust_direction) {
+      throw InputError(field + ".thrust", "needs a thrust_direction", f.source,
+                       f.line_of(field + ".thrust"));
+    }
+  }
+  if (f.window && (f.window->after_waypoint < 0 ||
+                   f.window->after_waypoint + 1 >= static_cast<int>(f.waypoints.size()))) {
+    throw InputError("window.after_waypoint",
+                     "must name a waypoint that has a next one (0 to " +
+                         std::to_string(f.waypoints.size() - 2) + "), got " +
+                         std::to_string(f.window->after_waypoint),
+                     f.source, f.line_of("window.after_waypoint"));
+  }
   if (f.yaw_mode == YawMode::kFaceTravel && f.waypoints.front().yaw) {
     throw InputError("waypoints[0].yaw", "contradicts yaw mode face_travel", f.source,
                      f.waypoints.front().yaw_line);
@@ -215,9 +194,11 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
   }
   bool have_waypoints = false;
   bool yaw_mode_given = false;
-  for (const auto& [key, node] : r.entries(
-           root, "",
-           {"format", "version", "order", "boundary", "time_allocation", "yaw", "waypoints"})) {
+  std::optional<YAML::Node> bounds_node, obstacles_node;
+  for (const auto& [key, node] :
+       r.entries(root, "",
+                 {"format", "version", "order", "boundary", "time_allocation", "yaw", "waypoints",
+                  "bounds", "obstacles", "window", "clearance"})) {
     if (key == "format") {
       if (r.word(node, key) != "flatflight-waypoints") {
         r.fail(key, "expected flatflight-waypoints", node);
@@ -270,6 +251,23 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
           }
         }
       }
+    } else if (key == "bounds") {
+      f.bounds = detail::parse_bounds_yaml(node, source, key);
+      bounds_node = node;
+    } else if (key == "obstacles") {
+      f.obstacles = detail::parse_obstacles_yaml(node, source, key);
+      f.obstacles_given = true;
+      obstacles_node = node;
+      for (std::size_t i = 0; i < f.obstacles.size(); ++i) {
+        f.key_lines[detail::index_field(key, i)] = line_of(node[i]);
+      }
+    } else if (key == "window") {
+      f.window = detail::parse_window_yaml(node, source, key);
+      for (auto it = node.begin(); it != node.end(); ++it) {
+        f.key_lines[key + "." + it->first.Scalar()] = line_of(it->second);
+      }
+    } else if (key == "clearance") {
+      f.clearance = r.positive(node, key);
     } else if (key == "waypoints") {
       have_waypoints = true;
       if (!node.IsSequence()) r.fail(key, "expected a list, got " + node_text(node), node);
@@ -278,15 +276,18 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
         const std::string field = "waypoints[" + std::to_string(i) + "]";
         Waypoint w;
         w.line = line_of(item);
+        f.key_lines[field] = w.line;
         if (item.IsSequence()) {
-          w.position = r.position(item, field);
+          w.position = r.vector3(item, field);
         } else {
           bool have_position = false;
-          for (const auto& [wkey, wnode] : r.entries(
-                   item, field, {"position", "time", "velocity", "acceleration", "jerk", "yaw"})) {
+          for (const auto& [wkey, wnode] :
+               r.entries(item, field,
+                         {"position", "time", "velocity", "acceleration", "jerk", "yaw",
+                          "thrust_direction", "thrust"})) {
             const std::string wfield = field + "." + wkey;
             if (wkey == "position") {
-              w.position = r.position(wnode, wfield);
+              w.position = r.vector3(wnode, wfield);
               have_position = true;
             } else if (wkey == "time") {
               w.time = r.number(wnode, wfield);
@@ -294,9 +295,16 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
             } else if (wkey == "yaw") {
               w.yaw = r.number(wnode, wfield);
               w.yaw_line = line_of(wnode);
+            } else if (wkey == "thrust_direction") {
+              w.thrust_direction = r.vector3(wnode, wfield);
+              if (!(w.thrust_direction->norm() > 0.0)) r.fail(wfield, "must not be zero", wnode);
+              f.key_lines[wfield] = line_of(wnode);
+            } else if (wkey == "thrust") {
+              w.thrust = r.positive(wnode, wfield);
+              f.key_lines[wfield] = line_of(wnode);
             } else {
               const int order = wkey == "velocity" ? 1 : wkey == "acceleration" ? 2 : 3;
-              w.derivatives[order - 1] = r.derivative(wnode, wfield);
+              w.derivatives[order - 1] = derivative_from(r, wnode, wfield);
             }
           }
           if (!have_position) r.fail(field + ".position", "missing", item);
@@ -306,6 +314,16 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
     }
   }
   if (!have_waypoints) r.fail("waypoints", "missing", root);
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string& key = it->first.Scalar();
+    if (key == "bounds" || key == "obstacles" || key == "window" || key == "clearance") {
+      f.key_lines[key] = line_of(it->first);  // a block list or mapping is marked at its first item
+    }
+  }
+  if (f.bounds) {
+    detail::validate_world_yaml(planning::World{*f.bounds, f.obstacles}, &*bounds_node,
+                                obstacles_node ? &*obstacles_node : nullptr, source);
+  }
   bool any_yaw = false;
   for (const auto& w : f.waypoints) any_yaw = any_yaw || w.yaw.has_value();
   if (!yaw_mode_given && any_yaw) f.yaw_mode = YawMode::kWaypoints;
