@@ -101,13 +101,15 @@ int cmd_fly(const Arguments& argv) {
   // 1. The trajectory.
   trajectory::PiecewisePolynomial traj;
   std::string source;
+  std::optional<io::WaypointFile> waypoints;
   if (from_file) {
     source = args.string("trajectory");
     traj = io::read_trajectory(source);
   } else {
     source = args.positionals()[0];
-    const io::WaypointFile file = io::read_waypoints(source);
-    const planning::PlannedTrajectory plan = planning::plan_waypoints(file);
+    const io::WaypointFile& file = waypoints.emplace(io::read_waypoints(source));
+    const planning::PlannedTrajectory plan =
+        planning::plan_waypoints(file, file.order.value_or(planning::kDefaultOrder), vehicle);
     traj = plan.trajectory;
     std::printf("plan: %zu waypoints from %s, %s, %d pieces, %s s, cost %s\n",
                 file.waypoints.size(), source.c_str(), trajectory::order_words(plan.order).c_str(),
@@ -125,7 +127,7 @@ int cmd_fly(const Arguments& argv) {
                                    : feasibility.describe().c_str());
 
   io::write_flight(out_dir, flight, source);
-  if (!from_file) copy_world_beside(source, out_dir);
+  if (!from_file && !write_file_world(*waypoints, out_dir)) copy_world_beside(source, out_dir);
   const bool geometric = settings.controller == sim::ControllerKind::kGeometric;
   std::printf(
       "flight (%s controller%s, %g Hz control, %g s physics step): RMS position error "

@@ -12,7 +12,6 @@
 #include "flatflight/error.hpp"
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/io/waypoints.hpp"
-#include "flatflight/io/world_json.hpp"
 #include "flatflight/model/presets.hpp"
 #include "flatflight/planning/waypoint_problem.hpp"
 #include "flatflight/trajectory/derivative_order.hpp"
@@ -175,13 +174,9 @@ int cmd_plan(const Arguments& argv) {
       written, vehicle, file.source,
       format == io::TrajectoryFormat::kSamples ? "" : out_path.filename().string());
   report.world = world_beside(args.positionals()[0]);
-  if (plan.plan) {  // the file's own world
-    const auto problem = planning::make_planning_problem(file);
-    std::vector<io::NamedWindow> windows;
-    if (problem.problem.window) windows.push_back({"window", *problem.problem.window});
-    io::write_world_json(dir / "world.json", &problem.problem.world, windows);
-    report.world = dir / "world.json";
-    std::printf("wrote: %s (the world, for the report)\n", report.world->string().c_str());
+  if (const auto world = write_file_world(file, dir)) {  // the file's own world
+    report.world = world;
+    std::printf("wrote: %s (the world, for the report)\n", world->string().c_str());
   }
   const int report_status = write_run_report("plan", dir, report);
   if (plan.plan && !plan.plan->feasible) {

@@ -14,7 +14,9 @@
 #include "flatflight/flatness/feasibility.hpp"
 #include "flatflight/flatness/flatness_map.hpp"
 #include "flatflight/io/atomic_file.hpp"
+#include "flatflight/io/world_json.hpp"
 #include "flatflight/math/so3.hpp"
+#include "flatflight/planning/waypoint_problem.hpp"
 #include "flatflight/trajectory/refit.hpp"
 
 namespace flatflight::cli {
@@ -50,6 +52,15 @@ bool copy_world_beside(const fs::path& waypoints, const fs::path& dir) {
   if (!world) return false;
   io::write_file_atomically(dir / "world.json", io::read_file(*world));
   return true;
+}
+
+std::optional<fs::path> write_file_world(const io::WaypointFile& file, const fs::path& dir) {
+  if (!file.needs_planner()) return std::nullopt;
+  const planning::WaypointPlanningProblem p = planning::make_planning_problem(file);
+  std::vector<io::NamedWindow> windows;
+  if (p.problem.window) windows.push_back({"window", *p.problem.window});
+  io::write_world_json(dir / "world.json", &p.problem.world, windows);
+  return dir / "world.json";
 }
 
 io::ReportTable flat_samples(const trajectory::PiecewisePolynomial& trajectory,

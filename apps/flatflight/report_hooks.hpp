@@ -9,6 +9,7 @@
 
 #include "flatflight/control/geometric.hpp"
 #include "flatflight/io/report.hpp"
+#include "flatflight/io/waypoints.hpp"
 #include "flatflight/model/vehicle.hpp"
 #include "flatflight/trajectory/piecewise_polynomial.hpp"
 
@@ -25,6 +26,10 @@ int write_run_report(const std::string& command, const std::filesystem::path& di
 // when it exists; copy_world_beside copies it to DIR/world.json and returns whether it did.
 std::optional<std::filesystem::path> world_beside(const std::filesystem::path& waypoints);
 bool copy_world_beside(const std::filesystem::path& waypoints, const std::filesystem::path& dir);
+// A waypoint file's own world (bounds, obstacles, window: WaypointFile::needs_planner) as
+// DIR/world.json; returns its path, or nothing for a file without one.
+std::optional<std::filesystem::path> write_file_world(const io::WaypointFile& file,
+                                                      const std::filesystem::path& dir);
 
 // The flatness map along a trajectory, `flatflight flat`'s columns, at `count` evenly spaced
 // times; singular samples are left out.
