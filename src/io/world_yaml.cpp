@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <optional>
 
 #include "flatflight/io/atomic_file.hpp"
@@ -178,6 +179,12 @@ planning::Window parse_window_yaml(const YAML::Node& node, const std::string& so
   planning::Window w;
   w.thickness = kDefaultWindowThickness;
   w.frame_width = kDefaultWindowFrameWidth;
+  const std::map<std::string, Eigen::Vector3d*> vectors = {
+      {"centre", &w.centre}, {"normal", &w.normal}, {"long_axis", &w.long_axis}};
+  const std::map<std::string, double*> lengths = {{"long_side", &w.long_side},
+                                                  {"short_side", &w.short_side},
+                                                  {"thickness", &w.thickness},
+                                                  {"frame_width", &w.frame_width}};
   std::set<std::string> given;
   for (const auto& [key, value] :
        r.entries(node, field,
@@ -185,20 +192,10 @@ planning::Window parse_window_yaml(const YAML::Node& node, const std::string& so
                   "frame_width", "after_waypoint"})) {
     const std::string f = join_field(field, key);
     given.insert(key);
-    if (key == "centre") {
-      w.centre = r.vector3(value, f);
-    } else if (key == "normal") {
-      w.normal = r.vector3(value, f);
-    } else if (key == "long_axis") {
-      w.long_axis = r.vector3(value, f);
-    } else if (key == "long_side") {
-      w.long_side = r.positive(value, f);
-    } else if (key == "short_side") {
-      w.short_side = r.positive(value, f);
-    } else if (key == "thickness") {
-      w.thickness = r.positive(value, f);
-    } else if (key == "frame_width") {
-      w.frame_width = r.positive(value, f);
+    if (const auto v = vectors.find(key); v != vectors.end()) {
+      *v->second = r.vector3(value, f);
+    } else if (const auto l = lengths.find(key); l != lengths.end()) {
+      *l->second = r.positive(value, f);
     } else {
       w.after_waypoint = r.integer(value, f, 0, 1000000);
     }

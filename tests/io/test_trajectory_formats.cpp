@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/input_error.hpp"
 #include "flatflight/error.hpp"
 #include "flatflight/io/atomic_file.hpp"
 #include "flatflight/io/crazyflie_csv.hpp"
@@ -20,6 +21,7 @@
 
 namespace fs = std::filesystem;
 using flatflight::InputError;
+using flatflight::testing::expect_input_error;
 using flatflight::trajectory::PiecewisePolynomial;
 namespace io = flatflight::io;
 
@@ -83,17 +85,6 @@ std::vector<std::vector<double>> loadtxt(const fs::path& path) {
     rows.push_back(row);
   }
   return rows;
-}
-
-template <class F>
-InputError expect_input_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError";
-  return InputError("", "");
 }
 
 fs::path temp_path(const std::string& name) {

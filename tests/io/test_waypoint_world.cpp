@@ -11,6 +11,7 @@
 #include <variant>
 
 #include "../planning/independent.hpp"
+#include "../support/input_error.hpp"
 #include "flatflight/error.hpp"
 #include "flatflight/io/waypoints.hpp"
 #include "flatflight/model/presets.hpp"
@@ -18,23 +19,13 @@
 #include "flatflight/planning/waypoint_problem.hpp"
 
 using flatflight::InputError;
+using flatflight::testing::expect_input_error;
 namespace io = flatflight::io;
 namespace model = flatflight::model;
 namespace planning = flatflight::planning;
 using Eigen::Vector3d;
 
 namespace {
-
-template <class F>
-InputError expect_input_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError";
-  return InputError("", "");
-}
 
 const char* const kCourse =
     "bounds: {min: [0, 0, 0], max: [8, 4, 3]}\n"                                   // 1

@@ -5,27 +5,18 @@
 #include <cmath>
 #include <string>
 
+#include "../support/input_error.hpp"
 #include "flatflight/error.hpp"
 #include "flatflight/io/waypoints.hpp"
 #include "flatflight/planning/waypoint_problem.hpp"
 #include "flatflight/trajectory/min_derivative.hpp"
 
 using flatflight::InputError;
+using flatflight::testing::expect_input_error;
 namespace io = flatflight::io;
 namespace planning = flatflight::planning;
 
 namespace {
-
-template <class F>
-InputError expect_input_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError";
-  return InputError("", "");
-}
 
 InputError yaml_error(const std::string& text) {
   return expect_input_error([&] { io::parse_waypoints_yaml(text, "w.yaml"); });
@@ -279,4 +270,3 @@ TEST(Waypoints, BadCsvNamesFieldAndLine) {
     }
   }
 }
-

@@ -9,25 +9,16 @@
 #include <variant>
 
 #include "../../src/io/world_yaml.hpp"
+#include "../support/input_error.hpp"
 #include "flatflight/error.hpp"
 
 using flatflight::InputError;
+using flatflight::testing::expect_input_error;
 namespace detail = flatflight::io::detail;
 namespace planning = flatflight::planning;
 using Eigen::Vector3d;
 
 namespace {
-
-template <class F>
-InputError expect_input_error(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no InputError";
-  return InputError("", "");
-}
 
 InputError world_error(const std::string& text) {
   return expect_input_error([&] { detail::parse_world_yaml(YAML::Load(text), "w.yaml"); });
