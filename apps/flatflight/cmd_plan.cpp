@@ -2,14 +2,17 @@
 // file, written as a JSON trajectory, a Crazyflie CSV or samples.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "args.hpp"
 #include "commands.hpp"
 #include "flatflight/error.hpp"
+#include "flatflight/io/atomic_file.hpp"
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/io/waypoints.hpp"
 #include "flatflight/model/presets.hpp"
@@ -114,7 +117,9 @@ int cmd_plan(const Arguments& argv) {
   const long max_pieces = args.integer_or("max-pieces", 0);
   if (args.has("max-pieces") && max_pieces < 1) throw UsageError("--max-pieces: must be >= 1");
 
-  const io::WaypointFile file = io::read_waypoints(args.positionals()[0]);
+  const std::filesystem::path input = args.positionals()[0];
+  io::refuse_output_over_inputs(out, std::span(&input, 1), "--out");
+  const io::WaypointFile file = io::read_waypoints(input);
   int order = file.order.value_or(planning::kDefaultOrder);
   if (args.has("order")) {
     try {
@@ -174,9 +179,10 @@ int cmd_plan(const Arguments& argv) {
       written, vehicle, file.source,
       format == io::TrajectoryFormat::kSamples ? "" : out_path.filename().string());
   report.world = world_beside(args.positionals()[0]);
-  if (const auto world = write_file_world(file, dir)) {  // the file's own world
-    report.world = world;
-    std::printf("wrote: %s (the world, for the report)\n", world->string().c_str());
+  if (const auto world = file_world_json(file)) {  // the file's own world
+    report.world = dir / "world.json";
+    io::write_file_atomically(*report.world, *world);
+    std::printf("wrote: %s (the world, for the report)\n", report.world->string().c_str());
   }
   const int report_status = write_run_report("plan", dir, report);
   if (plan.plan && !plan.plan->feasible) {

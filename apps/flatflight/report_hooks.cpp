@@ -40,6 +40,23 @@ int write_run_report(const std::string& command, const fs::path& dir,
   }
 }
 
+int add_run_report(const std::string& command, io::OutputSet& outputs,
+                   const io::ReportOptions& options) {
+  if (!io::report_bundle_available()) {
+    std::fprintf(stderr, "flatflight %s: note: no report.html: %s\n", command.c_str(),
+                 io::report_bundle_missing_message());
+    return 0;
+  }
+  try {
+    outputs.add("report.html",
+                io::report_html(io::report_data_json(outputs.staged_folder(), options)));
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "flatflight %s: error: report: %s\n", command.c_str(), e.what());
+    return 1;
+  }
+}
+
 std::optional<fs::path> world_beside(const fs::path& waypoints) {
   fs::path world = waypoints;
   world.replace_extension(".world.json");
@@ -54,13 +71,12 @@ bool copy_world_beside(const fs::path& waypoints, const fs::path& dir) {
   return true;
 }
 
-std::optional<fs::path> write_file_world(const io::WaypointFile& file, const fs::path& dir) {
+std::optional<std::string> file_world_json(const io::WaypointFile& file) {
   if (!file.needs_planner()) return std::nullopt;
   const planning::WaypointPlanningProblem p = planning::make_planning_problem(file);
   std::vector<io::NamedWindow> windows;
   if (p.problem.window) windows.push_back({"window", *p.problem.window});
-  io::write_world_json(dir / "world.json", &p.problem.world, windows);
-  return dir / "world.json";
+  return io::world_json(&p.problem.world, windows);
 }
 
 io::ReportTable flat_samples(const trajectory::PiecewisePolynomial& trajectory,

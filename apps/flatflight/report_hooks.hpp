@@ -8,6 +8,7 @@
 #include <string>
 
 #include "flatflight/control/geometric.hpp"
+#include "flatflight/io/output_set.hpp"
 #include "flatflight/io/report.hpp"
 #include "flatflight/io/waypoints.hpp"
 #include "flatflight/model/vehicle.hpp"
@@ -22,14 +23,20 @@ int write_run_report(const std::string& command, const std::filesystem::path& di
                      const io::ReportOptions& options = {},
                      const std::optional<std::filesystem::path>& output = {});
 
+// Adds report.html, built from the files staged in `outputs`, to the set, so that the report
+// is committed with the outputs it shows. Returns 0, or 1 after one "error:" line on stderr
+// when the report cannot be built (the set is then committed without it). Without the
+// bundle it prints why on stderr and returns 0.
+int add_run_report(const std::string& command, io::OutputSet& outputs,
+                   const io::ReportOptions& options = {});
+
 // A waypoint file's world for the report: WAYPOINTS' sibling STEM.world.json (docs/report.md),
 // when it exists; copy_world_beside copies it to DIR/world.json and returns whether it did.
 std::optional<std::filesystem::path> world_beside(const std::filesystem::path& waypoints);
 bool copy_world_beside(const std::filesystem::path& waypoints, const std::filesystem::path& dir);
 // A waypoint file's own world (bounds, obstacles, window: WaypointFile::needs_planner) as
-// DIR/world.json; returns its path, or nothing for a file without one.
-std::optional<std::filesystem::path> write_file_world(const io::WaypointFile& file,
-                                                      const std::filesystem::path& dir);
+// world.json text (docs/report.md), or nothing for a file without one.
+std::optional<std::string> file_world_json(const io::WaypointFile& file);
 
 // The flatness map along a trajectory, `flatflight flat`'s columns, at `count` evenly spaced
 // times; singular samples are left out.

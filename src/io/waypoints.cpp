@@ -140,6 +140,12 @@ WaypointFile parse_waypoints_yaml(std::string_view text, const std::string& sour
   } catch (const YAML::Exception& e) {
     throw InputError("yaml", e.msg, source, e.mark.line >= 0 ? e.mark.line + 1 : 0);
   }
+  if (const int second = detail::second_document_line(text)) {
+    throw InputError("document",
+                     "a second YAML document: a waypoint file holds one (remove the '---' "
+                     "that starts it, or split the file)",
+                     source, second);
+  }
   const YamlReader r{source};
   WaypointFile f;
   f.source = source;

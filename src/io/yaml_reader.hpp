@@ -5,8 +5,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <set>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -36,6 +38,39 @@ inline std::string join_field(const std::string& parent, const std::string& key)
 
 inline std::string index_field(const std::string& parent, std::size_t i) {
   return parent + "[" + std::to_string(i) + "]";
+}
+
+// The line where a second YAML document starts, 0 when there is none. A line that starts with
+// "---" or "..." followed by a space or its end is a document marker wherever it appears (YAML
+// 1.2, c-forbidden), so the text alone tells: a second "---" after the first document began,
+// or content after a "...". (YAML::Load reads the first document and drops the rest without a
+// word, and YAML::LoadAll loops forever on some malformed input, e.g. ",a: 1".)
+inline int second_document_line(std::string_view text) {
+  bool started = false;  // the first document has begun ("---" or content)
+  bool ended = false;    // ... and a "..." ended it
+  int line = 0;
+  for (std::size_t start = 0; start < text.size();) {
+    ++line;
+    const std::size_t end = std::min(text.find('\n', start), text.size());
+    const std::string_view l = text.substr(start, end - start);
+    start = end + 1;
+    const bool marker = (l.substr(0, 3) == "---" || l.substr(0, 3) == "...") &&
+                        (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
+    if (marker && l[0] == '-') {
+      if (started) return line;
+      started = true;
+      continue;
+    }
+    if (marker) {
+      ended = started;
+      continue;
+    }
+    const std::string_view t = trim(l);
+    if (t.empty() || t.front() == '#' || (t.front() == '%' && (!started || ended))) continue;
+    if (ended) return line;
+    started = true;
+  }
+  return 0;
 }
 
 struct YamlReader {
