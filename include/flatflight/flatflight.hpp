@@ -38,6 +38,7 @@
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/io/trajectory_json.hpp"
 #include "flatflight/io/waypoints.hpp"
+#include "flatflight/io/world_json.hpp"
 #include "flatflight/math/so3.hpp"
 #include "flatflight/model/dynamics.hpp"
 #include "flatflight/model/planar.hpp"

@@ -172,11 +172,11 @@ TEST(BadFiles, ContradictoryConstraints) {
 
 TEST(BadFiles, UnknownKeys) {
   EXPECT_EQ(yaml("waypoints: [[0, 0, 0], [1, 0, 0]]\nspeed: 3\n"),
-            "w.yaml:2: speed: unknown key (expected one of: boundary, format, order, "
-            "time_allocation, version, waypoints, yaw)");
+            "w.yaml:2: speed: unknown key (expected one of: boundary, bounds, clearance, format, "
+            "obstacles, order, time_allocation, version, waypoints, window, yaw)");
   EXPECT_EQ(yaml("waypoints:\n  - [0, 0, 0]\n  - {position: [1, 0, 0], velocty: [0, 0, 0]}\n"),
             "w.yaml:3: waypoints[1].velocty: unknown key (expected one of: acceleration, jerk, "
-            "position, time, velocity, yaw)");
+            "position, thrust, thrust_direction, time, velocity, yaw)");
   EXPECT_EQ(csv("x,y,z,vx\n0,0,0,0\n1,0,0,0\n"),
             "w.csv:1: header: unknown column 'vx' (expected t, x, y, z and optionally yaw)");
   EXPECT_EQ(json(kJsonHead + R"( "durations": [1], "coefficients": [[[0, 1]]], "units": "m"})"),
