@@ -110,13 +110,15 @@ int cmd_fly(const Arguments& argv) {
 
   // 1. The trajectory.
   trajectory::PiecewisePolynomial traj;
+  std::optional<io::WaypointFile> waypoints;
   if (from_file) {
     std::vector<std::string> warnings;
     traj = io::read_trajectory(source, &warnings);
     for (const auto& w : warnings) std::fprintf(stderr, "flatflight fly: warning: %s\n", w.c_str());
   } else {
-    const io::WaypointFile file = io::read_waypoints(source);
-    const planning::PlannedTrajectory plan = planning::plan_waypoints(file);
+    const io::WaypointFile& file = waypoints.emplace(io::read_waypoints(source));
+    const planning::PlannedTrajectory plan =
+        planning::plan_waypoints(file, file.order.value_or(planning::kDefaultOrder), vehicle);
     traj = plan.trajectory;
     std::printf("plan: %zu waypoints from %s, %s, %d pieces, %s s, cost %s\n",
                 file.waypoints.size(), source.c_str(), trajectory::order_words(plan.order).c_str(),
@@ -134,7 +136,9 @@ int cmd_fly(const Arguments& argv) {
                                    : feasibility.describe().c_str());
 
   io::add_flight(outputs, flight, source);
-  if (const auto world = from_file ? std::nullopt : world_beside(source)) {
+  if (const auto own = waypoints ? file_world_json(*waypoints) : std::nullopt) {
+    outputs.add("world.json", *own);  // the file's bounds, obstacles and window
+  } else if (const auto world = from_file ? std::nullopt : world_beside(source)) {
     outputs.add("world.json", io::read_file(*world));
   }
   const int report = add_run_report("fly", outputs);

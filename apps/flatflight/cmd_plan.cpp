@@ -2,8 +2,8 @@
 // file, written as a JSON trajectory, a Crazyflie CSV or samples.
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <filesystem>
+#include <numbers>
 #include <optional>
 #include <span>
 #include <string>
@@ -15,7 +15,6 @@
 #include "flatflight/io/atomic_file.hpp"
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/io/waypoints.hpp"
-#include "flatflight/io/world_json.hpp"
 #include "flatflight/model/presets.hpp"
 #include "flatflight/planning/waypoint_problem.hpp"
 #include "flatflight/trajectory/derivative_order.hpp"
@@ -180,12 +179,9 @@ int cmd_plan(const Arguments& argv) {
       written, vehicle, file.source,
       format == io::TrajectoryFormat::kSamples ? "" : out_path.filename().string());
   report.world = world_beside(args.positionals()[0]);
-  if (plan.plan) {  // the file's own world
-    const auto problem = planning::make_planning_problem(file);
-    std::vector<io::NamedWindow> windows;
-    if (problem.problem.window) windows.push_back({"window", *problem.problem.window});
-    io::write_world_json(dir / "world.json", &problem.problem.world, windows);
+  if (const auto world = file_world_json(file)) {  // the file's own world
     report.world = dir / "world.json";
+    io::write_file_atomically(*report.world, *world);
     std::printf("wrote: %s (the world, for the report)\n", report.world->string().c_str());
   }
   const int report_status = write_run_report("plan", dir, report);

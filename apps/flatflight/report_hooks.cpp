@@ -14,7 +14,9 @@
 #include "flatflight/flatness/feasibility.hpp"
 #include "flatflight/flatness/flatness_map.hpp"
 #include "flatflight/io/atomic_file.hpp"
+#include "flatflight/io/world_json.hpp"
 #include "flatflight/math/so3.hpp"
+#include "flatflight/planning/waypoint_problem.hpp"
 #include "flatflight/trajectory/refit.hpp"
 
 namespace flatflight::cli {
@@ -46,7 +48,8 @@ int add_run_report(const std::string& command, io::OutputSet& outputs,
     return 0;
   }
   try {
-    outputs.add("report.html", io::report_html(io::report_data_json(outputs.staged_folder(), options)));
+    outputs.add("report.html",
+                io::report_html(io::report_data_json(outputs.staged_folder(), options)));
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "flatflight %s: error: report: %s\n", command.c_str(), e.what());
@@ -66,6 +69,14 @@ bool copy_world_beside(const fs::path& waypoints, const fs::path& dir) {
   if (!world) return false;
   io::write_file_atomically(dir / "world.json", io::read_file(*world));
   return true;
+}
+
+std::optional<std::string> file_world_json(const io::WaypointFile& file) {
+  if (!file.needs_planner()) return std::nullopt;
+  const planning::WaypointPlanningProblem p = planning::make_planning_problem(file);
+  std::vector<io::NamedWindow> windows;
+  if (p.problem.window) windows.push_back({"window", *p.problem.window});
+  return io::world_json(&p.problem.world, windows);
 }
 
 io::ReportTable flat_samples(const trajectory::PiecewisePolynomial& trajectory,

@@ -10,6 +10,7 @@
 #include "flatflight/control/geometric.hpp"
 #include "flatflight/io/output_set.hpp"
 #include "flatflight/io/report.hpp"
+#include "flatflight/io/waypoints.hpp"
 #include "flatflight/model/vehicle.hpp"
 #include "flatflight/trajectory/piecewise_polynomial.hpp"
 
@@ -33,6 +34,9 @@ int add_run_report(const std::string& command, io::OutputSet& outputs,
 // when it exists; copy_world_beside copies it to DIR/world.json and returns whether it did.
 std::optional<std::filesystem::path> world_beside(const std::filesystem::path& waypoints);
 bool copy_world_beside(const std::filesystem::path& waypoints, const std::filesystem::path& dir);
+// A waypoint file's own world (bounds, obstacles, window: WaypointFile::needs_planner) as
+// world.json text (docs/report.md), or nothing for a file without one.
+std::optional<std::string> file_world_json(const io::WaypointFile& file);
 
 // The flatness map along a trajectory, `flatflight flat`'s columns, at `count` evenly spaced
 // times; singular samples are left out.

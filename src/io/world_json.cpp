@@ -1,11 +1,9 @@
 #include "flatflight/io/world_json.hpp"
 
-#include <cmath>
 #include <nlohmann/json.hpp>
 #include <variant>
 
-#include "flatflight/error.hpp"
-#include "flatflight/io/atomic_file.hpp"
+#include "flatflight/io/json_output.hpp"
 
 namespace flatflight::io {
 namespace {
@@ -13,13 +11,7 @@ namespace {
 using nlohmann::json;
 
 json vec(const Eigen::Vector3d& v) {
-  if (!v.allFinite()) throw InputError("world", "holds a number that is not finite");
   return json::array({v.x(), v.y(), v.z()});
-}
-
-double finite(double v) {
-  if (!std::isfinite(v)) throw InputError("world", "holds a number that is not finite");
-  return v;
 }
 
 }  // namespace
@@ -39,7 +31,7 @@ std::string world_json(const planning::World* world, std::span<const NamedWindow
       json normals = json::array(), offsets = json::array();
       for (const planning::HalfSpace& f : std::get<planning::Polytope>(world->obstacles[k]).faces) {
         normals.push_back(vec(f.normal));
-        offsets.push_back(finite(f.offset));
+        offsets.push_back(f.offset);
       }
       for (int d = 0; d < 3; ++d) {
         normals.push_back(vec(Eigen::Vector3d::Unit(d)));
@@ -59,18 +51,13 @@ std::string world_json(const planning::World* world, std::span<const NamedWindow
                            {"center", vec(win.centre)},
                            {"normal", vec(win.normal)},
                            {"long_axis", vec(win.long_axis)},
-                           {"long_side", finite(win.long_side)},
-                           {"short_side", finite(win.short_side)},
-                           {"thickness", finite(win.thickness)},
-                           {"frame_width", finite(win.frame_width)}});
+                           {"long_side", win.long_side},
+                           {"short_side", win.short_side},
+                           {"thickness", win.thickness},
+                           {"frame_width", win.frame_width}});
   }
   w["windows"] = out_windows;
-  return w.dump(2) + "\n";
-}
-
-void write_world_json(const std::filesystem::path& path, const planning::World* world,
-                      std::span<const NamedWindow> windows) {
-  write_file_atomically(path, world_json(world, windows));
+  return json_text(w, "world.json");
 }
 
 }  // namespace flatflight::io
