@@ -137,12 +137,21 @@ std::string run_summary_json(const sim::Scenario& sc, const sim::ScenarioResult&
     vehicles.push_back(j);
   }
   json contacts = json::array();
-  for (const sim::Collision& c : r.simulation.collisions) {
-    contacts.push_back(
-        {{"time", c.time},
-         {"vehicles", json::array({sc.vehicles[static_cast<std::size_t>(c.a)].name,
-                                   sc.vehicles[static_cast<std::size_t>(c.b)].name})},
-         {"relative_speed", c.relative_speed}});
+  for (const sim::Contact& c : r.simulation.contacts) {
+    const auto name = [&](int i) {
+      return i == sim::kGround ? std::string("ground") : sc.vehicles[static_cast<std::size_t>(i)].name;
+    };
+    const auto vec = [](const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); };
+    contacts.push_back({{"time", c.time},
+                        {"end_time", c.end_time},
+                        {"label", name(c.a) + "-" + name(c.b)},
+                        {"vehicles", json::array({name(c.a), name(c.b)})},
+                        {"point", vec(c.point_W)},
+                        {"normal", vec(c.normal_W)},
+                        {"impulse", vec(c.impulse_W)},
+                        {"relative_speed", c.relative_speed},
+                        {"steps", c.steps},
+                        {"points", c.points}});
   }
   json s = {{"format", "flatflight-run-summary"},
             {"version", 1},

@@ -515,9 +515,12 @@ sim::Scenario parse_scenario_yaml(std::string_view text, const std::string& sour
       if (gn.IsScalar()) {
         sc.world.ground = w.boolean_or("ground", true);
       } else {
-        const Map gm = w.map("ground", {"enabled", "height"});
+        const Map gm = w.map("ground", {"enabled", "height", "restitution", "friction"});
         sc.world.ground = gm.boolean_or("enabled", true);
         sc.world.ground_height = gm.number_or("height", 0.0);
+        sc.world.ground_restitution = gm.non_negative("restitution", sc.world.ground_restitution);
+        if (sc.world.ground_restitution > 1.0) gm.fail_key("restitution", "must be at most 1");
+        sc.world.ground_friction = gm.non_negative("friction", sc.world.ground_friction);
       }
     }
     if (w.has("bounds") || w.has("obstacles")) {
@@ -539,9 +542,10 @@ sim::Scenario parse_scenario_yaml(std::string_view text, const std::string& sour
     }
   }
   if (m.has("contact")) {
-    const Map c = m.map("contact", {"restitution"});
+    const Map c = m.map("contact", {"restitution", "friction"});
     sc.restitution = c.non_negative("restitution", sc.restitution);
     if (sc.restitution > 1.0) c.fail_key("restitution", "must be at most 1");
+    sc.friction = c.non_negative("friction", sc.friction);
   }
 
   Context ctx{source, base, &sc.world.windows, {}, control_rate};

@@ -591,6 +591,11 @@ ScenarioResult run_scenario(const Scenario& sc, const ScenarioRunOptions& option
   o.log_rate = sc.settings.log_rate;
   o.impulses = sc.impulses;
   o.restitution = sc.restitution;
+  o.friction = sc.friction;
+  o.ground.mode = sc.world.ground ? GroundMode::kAuto : GroundMode::kOff;
+  o.ground.height = sc.world.ground_height;
+  o.ground.restitution = sc.world.ground_restitution;
+  o.ground.friction = sc.world.ground_friction;
   ScenarioResult result;
   result.simulation = simulate(agents, o);
   if (options.progress) options.progress(1.0);

@@ -1,5 +1,4 @@
-// No heap allocation in a batch step: this test binary replaces the global operator new
-// with one that counts while a test asks it to; a batch is set up, then stepped (the regular
+// No heap allocation in a batch step (counting_allocator.hpp counts them): a batch is set up, then stepped (the regular
 // kernels and every single-vehicle redo path, on one thread and on a pool) with counting on.
 #include <gtest/gtest.h>
 
@@ -9,73 +8,17 @@
 #include <new>
 
 #include "batch_fixtures.hpp"
+#include "counting_allocator.hpp"
 #include "flatflight/sim/batch.hpp"
 
 namespace {
-std::atomic<bool> g_counting{false};
 std::vector<double>* volatile g_sink = nullptr;
-std::atomic<long> g_allocations{0};
-
-void* counted_allocation(std::size_t n) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* counted_allocation(std::size_t n, std::align_val_t a) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  const auto align = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(align, (n + align - 1) / align * align)) return p;
-  throw std::bad_alloc();
-}
 }  // namespace
-
-void* operator new(std::size_t n) {
-  return counted_allocation(n);
-}
-void* operator new[](std::size_t n) {
-  return counted_allocation(n);
-}
-void* operator new(std::size_t n, std::align_val_t a) {
-  return counted_allocation(n, a);
-}
-void* operator new[](std::size_t n, std::align_val_t a) {
-  return counted_allocation(n, a);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
 
 namespace flatflight::sim {
 namespace {
 
-long allocations_during(const std::function<void()>& f) {
-  g_allocations = 0;
-  g_counting = true;
-  f();
-  g_counting = false;
-  return g_allocations.load();
-}
+using flatflight::testing::allocations_during;
 
 BatchSimulator special_cases_batch(int threads) {
   std::mt19937_64 gen(5);

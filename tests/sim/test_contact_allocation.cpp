@@ -1,66 +1,16 @@
 // A contact step allocates nothing: everything it needs is reserved when the system is
-// built. Counted by replacing the global allocation functions for this test executable.
+// built. Counted by counting_allocator.hpp.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
 #include <new>
 
+#include "counting_allocator.hpp"
 #include "flatflight/math/so3.hpp"
 #include "flatflight/model/dynamics.hpp"
 #include "flatflight/model/presets.hpp"
 #include "flatflight/sim/contact.hpp"
-
-namespace {
-std::atomic<bool> counting{false};
-std::atomic<long> allocations{0};
-
-void* allocate(std::size_t size, std::size_t alignment) {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1);
-  void* p = alignment > alignof(std::max_align_t)
-                ? std::aligned_alloc(alignment, (size + alignment - 1) / alignment * alignment)
-                : std::malloc(size == 0 ? 1 : size);
-  if (!p) throw std::bad_alloc();
-  return p;
-}
-}  // namespace
-
-void* operator new(std::size_t size) {
-  return allocate(size, 0);
-}
-void* operator new[](std::size_t size) {
-  return allocate(size, 0);
-}
-void* operator new(std::size_t size, std::align_val_t a) {
-  return allocate(size, static_cast<std::size_t>(a));
-}
-void* operator new[](std::size_t size, std::align_val_t a) {
-  return allocate(size, static_cast<std::size_t>(a));
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
 
 using namespace flatflight;
 using Eigen::Vector3d;
@@ -85,14 +35,14 @@ TEST(ContactAllocation, StepsAllocateNothing) {
   const model::RotorSpeedCommand off{model::RotorVector::Zero(4)};
   for (model::State& x : s) x.rotor_speeds = off.speeds;
   long points = 0;
-  counting = true;
-  for (int k = 0; k < 2000; ++k) {
-    for (model::State& x : s) x = integrator.step(x, off);
-    contacts.step(5e-4 * (k + 1), s);
-    points += static_cast<long>(contacts.points().size());
-  }
-  counting = false;
-  EXPECT_EQ(allocations.load(), 0);
+  const long allocations = flatflight::testing::allocations_during([&] {
+    for (int k = 0; k < 2000; ++k) {
+      for (model::State& x : s) x = integrator.step(x, off);
+      contacts.step(5e-4 * (k + 1), s);
+      points += static_cast<long>(contacts.points().size());
+    }
+  });
+  EXPECT_EQ(allocations, 0);
   EXPECT_GT(points, 2000);                  // contact went on all the while
   EXPECT_GE(contacts.events().size(), 3u);  // with the ground and between vehicles
 }

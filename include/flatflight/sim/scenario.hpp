@@ -109,8 +109,12 @@ struct ScenarioWindow {
 struct ScenarioWorld {
   std::optional<planning::World> obstacles;  // bounds and obstacles, when given
   std::vector<ScenarioWindow> windows;
-  bool ground = true;          // the plane z = ground_height
-  double ground_height = 0.0;  // m
+  // The plane z = ground_height with contact (sim/environment.hpp): on, it takes part when
+  // every vehicle starts at or above it (GroundMode::kAuto); off, never.
+  bool ground = true;
+  double ground_height = 0.0;       // m
+  double ground_restitution = 0.3;  // Newton's e against the ground, 0..1
+  double ground_friction = 0.5;     // Coulomb's mu against the ground
 };
 
 enum class Metric {
@@ -154,7 +158,8 @@ struct Scenario {
   ScenarioSettings settings;
   ScenarioWorld world;
   std::vector<Impulse> impulses;
-  double restitution = 0.5;  // vehicle on vehicle
+  double restitution = 0.5;  // vehicle on vehicle (Newton's e)
+  double friction = 0.3;     // vehicle on vehicle (Coulomb's mu)
   std::vector<VehicleSpec> vehicles;
   std::vector<Criterion> criteria;
 };
