@@ -5,18 +5,46 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "flatflight/error.hpp"
+
 namespace flatflight::cli {
 
 double parse_number(const std::string& text, const std::string& what) {
   if (text.empty()) throw UsageError(what + ": expected a number, got an empty value");
+  // Decimal text only: strtod would also read hexadecimal ("0x10" is 16) and "infinity".
+  const bool decimal = text.find_first_not_of("0123456789+-.eE") == std::string::npos;
+  const bool non_finite_word = text.find_first_not_of("+-nafiNAFI") == std::string::npos;
+  if (!decimal && !non_finite_word) {
+    throw UsageError(what + ": expected a number, got " + quote_token(text));
+  }
   char* end = nullptr;
   errno = 0;
   const double v = std::strtod(text.c_str(), &end);
   if (end != text.c_str() + text.size() || errno == ERANGE) {
-    throw UsageError(what + ": expected a number, got '" + text + "'");
+    throw UsageError(what + ": expected a number, got " + quote_token(text));
   }
-  if (!std::isfinite(v)) throw UsageError(what + ": must be finite, got '" + text + "'");
+  if (!std::isfinite(v)) throw UsageError(what + ": must be finite, got " + quote_token(text));
   return v;
+}
+
+double in_range(const Args& args, const std::string& name, double lo, double hi, double fallback) {
+  const double v = args.number_or(name, fallback);
+  if (v < lo || v > hi) {
+    throw UsageError("--" + name + ": must be in [" + format_number(lo) + ", " + format_number(hi) +
+                     "], got " + format_number(v));
+  }
+  return v;
+}
+
+void with_option_names(const std::map<std::string, std::string>& options,
+                       const std::function<void()>& check) {
+  try {
+    check();
+  } catch (const InputError& e) {
+    const auto it = options.find(e.field());
+    if (it == options.end() || !e.file().empty()) throw;
+    throw UsageError(it->second + ": " + e.message());
+  }
 }
 
 Args::Args(const std::vector<std::string>& argv, const std::vector<OptionSpec>& specs) {
@@ -26,7 +54,11 @@ Args::Args(const std::vector<std::string>& argv, const std::vector<OptionSpec>& 
       help_ = true;
       return;
     }
-    if (a.rfind("--", 0) != 0 || a.size() == 2) {
+    if (a == "--") {  // ends the options: the rest are positionals, whatever they look like
+      positionals_.insert(positionals_.end(), argv.begin() + static_cast<long>(i) + 1, argv.end());
+      return;
+    }
+    if (a.rfind("--", 0) != 0) {
       positionals_.push_back(a);
       continue;
     }
@@ -46,6 +78,12 @@ Args::Args(const std::vector<std::string>& argv, const std::vector<OptionSpec>& 
       if (!inline_value) {
         if (i + 1 >= argv.size()) throw UsageError("--" + name + " needs a value");
         value = argv[++i];
+        // "--out --format": the value is itself an option (a forgotten value); a negative
+        // number ("-2") is a value. Give "--out=--x" for a value that starts with "--".
+        if (value.rfind("--", 0) == 0) {
+          throw UsageError("--" + name + " needs a value, got the option " + quote_token(value) +
+                           " (write --" + name + "=VALUE for a value " + "that starts with --)");
+        }
       }
     } else if (inline_value) {
       throw UsageError("--" + name + " takes no value");
@@ -81,7 +119,7 @@ long Args::integer_or(const std::string& name, long fallback) const {
   errno = 0;
   const long v = std::strtol(text.c_str(), &end, 10);
   if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE) {
-    throw UsageError("--" + name + ": expected an integer, got '" + text + "'");
+    throw UsageError("--" + name + ": expected an integer, got " + quote_token(text));
   }
   return v;
 }

@@ -2,6 +2,7 @@
 // A small, strict command-line parser shared by the subcommands: "--name value",
 // "--name=value", boolean "--flag", and positionals. Unknown options, missing values and
 // malformed numbers are UsageErrors whose message names the option.
+#include <functional>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -10,14 +11,21 @@
 
 namespace flatflight::cli {
 
+// The one exit-code table (docs/errors.md), used by every command.
+inline constexpr int kExitDone = 0;             // done, and every stated criterion passed
+inline constexpr int kExitBadInput = 1;         // bad input in a file or parameter, failed write
+inline constexpr int kExitUsage = 2;            // usage: option, value, range, work cap
+inline constexpr int kExitBeyondLimits = 3;     // written, but beyond the vehicle's limits
+inline constexpr int kExitCriterionFailed = 4;  // ran and written, but a criterion failed
+
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
 struct OptionSpec {
-  std::string name;        // without the leading "--"
+  std::string name;  // without the leading "--"
   bool takes_value = true;
-  std::string help;        // "--name VALUE  what it does"
+  std::string help;  // "--name VALUE  what it does"
 };
 
 class Args {
@@ -31,7 +39,7 @@ class Args {
 
   std::string string(const std::string& name) const;  // required
   std::string string_or(const std::string& name, const std::string& fallback) const;
-  double number(const std::string& name) const;        // required, finite
+  double number(const std::string& name) const;  // required, finite
   double number_or(const std::string& name, double fallback) const;
   long integer_or(const std::string& name, long fallback) const;
   // A comma-separated list of finite numbers; `count` < 0 accepts any length >= 1.
@@ -45,6 +53,14 @@ class Args {
 
 // Parses a finite double; the message names `what` on failure.
 double parse_number(const std::string& text, const std::string& what);
+
+// --name's number (or `fallback` when absent), refused outside [lo, hi] naming the option.
+double in_range(const Args& args, const std::string& name, double lo, double hi, double fallback);
+
+// Runs `check` (a library validation); an InputError whose field is a key of `options` becomes
+// a UsageError naming that option: "--physics-dt: must be in [1e-07, 1] s, got 1e-09".
+void with_option_names(const std::map<std::string, std::string>& options,
+                       const std::function<void()>& check);
 
 // "Usage: ..." text with one line per option.
 std::string format_help(const std::string& usage, const std::string& summary,

@@ -5,6 +5,7 @@
 // into sim::FlightSettings and prints.
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -51,6 +52,22 @@ std::vector<OptionSpec> specs() {
       {"settle", true,
        "--settle S            keep flying this long after the trajectory ends (default " +
            g(d.settle) + ")"},
+      {"max-rms-error", true,
+       "--max-rms-error M     criterion: RMS position error over the trajectory (default " +
+           g(d.criteria.max_rms_position_error) + ")"},
+      {"max-error", true,
+       "--max-error M         criterion: maximum position error over the trajectory (default " +
+           g(d.criteria.max_position_error) + ")"},
+      {"max-final-error", true,
+       "--max-final-error M   criterion: position error at the end of the settle time (default " +
+           g(d.criteria.max_final_position_error) + ")"},
+      {"max-tilt", true,
+       "--max-tilt DEG        criterion: tilt of b3 from vertical over the run, 0..180 (default " +
+           g(d.criteria.max_tilt * 180.0 / std::numbers::pi) + ")"},
+      {"max-saturation", true,
+       "--max-saturation F    criterion: fraction of samples with a rotor at a speed limit, 0..1 "
+       "(default " +
+           g(d.criteria.max_saturated_fraction) + ")"},
       {"out", true, "--out DIR             output folder (created; replaced as one set)"},
   };
 }
@@ -69,11 +86,41 @@ sim::FlightSettings settings_from(const Args& args) {
   s.physics_dt = args.number_or("physics-dt", s.physics_dt);
   s.log_rate = args.number_or("log-rate", s.log_rate);
   s.settle = args.number_or("settle", s.settle);
-  if (!(s.control_rate > 0.0)) throw UsageError("--control-rate: must be positive");
-  if (!(s.physics_dt > 0.0)) throw UsageError("--physics-dt: must be positive");
-  if (!(s.log_rate >= 0.0)) throw UsageError("--log-rate: must not be negative");
-  if (!(s.settle >= 0.0)) throw UsageError("--settle: must not be negative");
+  sim::FlightCriteria& c = s.criteria;
+  c.max_rms_position_error = args.number_or("max-rms-error", c.max_rms_position_error);
+  c.max_position_error = args.number_or("max-error", c.max_position_error);
+  c.max_final_position_error = args.number_or("max-final-error", c.max_final_position_error);
+  c.max_tilt = in_range(args, "max-tilt", 0.0, 180.0, c.max_tilt * 180.0 / std::numbers::pi) *
+               std::numbers::pi / 180.0;
+  c.max_saturated_fraction = in_range(args, "max-saturation", 0.0, 1.0, c.max_saturated_fraction);
+  // The library's ranges, reported against the option that set them.
+  const std::map<std::string, std::string> options = {
+      {"control_rate", "--control-rate"},
+      {"physics_dt", "--physics-dt"},
+      {"log_rate", "--log-rate"},
+      {"settle", "--settle"},
+      {"max_rms_position_error", "--max-rms-error"},
+      {"max_position_error", "--max-error"},
+      {"max_final_position_error", "--max-final-error"}};
+  with_option_names(options, [&] { sim::validate(s); });
   return s;
+  return s;
+}
+
+// One line per criterion: "  pass  max_position_error (trajectory) 0.0312 m <= 0.5 m".
+void print_criteria(const sim::FlightResult& flight) {
+  std::printf("criteria (windows: trajectory 0..%s s, run 0..%s s, end t = %s s):\n",
+              g(flight.metrics.duration).c_str(),
+              g(flight.metrics.duration + flight.settings.settle).c_str(),
+              g(flight.metrics.duration + flight.settings.settle).c_str());
+  for (const sim::CriterionResult& c : flight.criteria) {
+    const bool angle = c.unit == "rad";
+    const double k = angle ? 180.0 / std::numbers::pi : 1.0;
+    const std::string unit = angle ? " deg" : c.unit.empty() ? "" : " " + c.unit;
+    std::printf("  %s  %s (%s) %s%s <= %s%s\n", c.pass ? "pass" : "FAIL", c.name.c_str(),
+                c.window.c_str(), g(c.value * k).c_str(), unit.c_str(), g(c.bound * k).c_str(),
+                unit.c_str());
+  }
 }
 
 }  // namespace
@@ -123,6 +170,15 @@ int cmd_fly(const Arguments& argv) {
                 traj.piece_count(), g(traj.total_duration()).c_str(), g(plan.cost).c_str());
   }
 
+  // Bounded work before any: steps and samples from the trajectory's duration.
+  with_option_names({{"physics_dt", "--physics-dt"}, {"log_rate", "--log-rate"}},
+                    [&] { sim::check_work(traj.total_duration(), settings); });
+  if (const sim::StartMismatch start = sim::start_mismatch(vehicle, traj, settings);
+      !start.acceptable()) {
+    std::fprintf(stderr, "flatflight fly: warning: %s (flown from there)\n",
+                 start.describe().c_str());
+  }
+
   // 2. and 3. Feasibility through the flatness map, then the flight.
   const sim::FlightResult flight = sim::fly(vehicle, traj, settings);
   const sim::FlightMetrics& m = flight.metrics;
@@ -152,15 +208,21 @@ int cmd_fly(const Arguments& argv) {
   if (report == 0 && io::report_bundle_available()) {
     std::printf("report: %s\n", outputs.path("report.html").string().c_str());
   }
-  if (flight.diverged()) {
-    std::fprintf(stderr, "flatflight fly: error: %s (outputs kept up to then)\n",
-                 flight.simulation.message.c_str());
-    return 1;
+  print_criteria(flight);
+  if (!flight.passed()) {
+    std::string failed;
+    for (const sim::CriterionResult& c : flight.criteria) {
+      if (!c.pass) failed += (failed.empty() ? "" : ", ") + c.name;
+    }
+    std::fprintf(stderr, "flatflight fly: error: the flight failed: %s%s (outputs written)\n",
+                 failed.c_str(),
+                 flight.diverged() ? (" (" + flight.simulation.message + ")").c_str() : "");
+    return kExitCriterionFailed;
   }
   if (!feasibility.feasible) {
     std::fprintf(stderr, "flatflight fly: error: the trajectory is beyond the %s's limits: %s\n",
                  vehicle.name().c_str(), feasibility.describe().c_str());
-    return 3;  // flown and written anyway: the log shows what the limits did
+    return kExitBeyondLimits;  // flown and written anyway: the log shows what the limits did
   }
   return report;
 }

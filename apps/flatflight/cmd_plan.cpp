@@ -13,9 +13,9 @@
 #include "flatflight/io/atomic_file.hpp"
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/io/waypoints.hpp"
+#include "flatflight/model/presets.hpp"
 #include "flatflight/planning/waypoint_problem.hpp"
 #include "flatflight/trajectory/derivative_order.hpp"
-#include "flatflight/model/presets.hpp"
 #include "flatflight/trajectory/refit.hpp"
 #include "report_hooks.hpp"
 
@@ -140,7 +140,8 @@ int cmd_plan(const Arguments& argv) {
       written, model::preset("crazyflie"), file.source,
       format == io::TrajectoryFormat::kSamples ? "" : out_path.filename().string());
   report.world = world_beside(args.positionals()[0]);
-  return write_run_report("plan", out_path.has_parent_path() ? out_path.parent_path() : ".", report);
+  return write_run_report("plan", out_path.has_parent_path() ? out_path.parent_path() : ".",
+                          report);
 }
 
 }  // namespace flatflight::cli

@@ -8,11 +8,11 @@ namespace flatflight::cli {
 
 using Arguments = std::vector<std::string>;
 
-int cmd_sim(const Arguments& args);    // open-loop and scenario simulation
-int cmd_flat(const Arguments& args);   // sample a trajectory through the flatness map
-int cmd_plan(const Arguments& args);   // minimum-snap planning through waypoints
-int cmd_basin(const Arguments& args);  // Monte Carlo basin of attraction
-int cmd_fly(const Arguments& args);    // plan, check and fly a trajectory (the main job)
-int cmd_report(const Arguments& args); // report.html from a run's outputs
+int cmd_sim(const Arguments& args);     // open-loop and scenario simulation
+int cmd_flat(const Arguments& args);    // sample a trajectory through the flatness map
+int cmd_plan(const Arguments& args);    // minimum-snap planning through waypoints
+int cmd_basin(const Arguments& args);   // Monte Carlo basin of attraction
+int cmd_fly(const Arguments& args);     // plan, check and fly a trajectory (the main job)
+int cmd_report(const Arguments& args);  // report.html from a run's outputs
 
 }  // namespace flatflight::cli

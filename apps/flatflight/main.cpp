@@ -22,7 +22,8 @@ constexpr Subcommand kSubcommands[] = {
     {"flat", flatflight::cli::cmd_flat, "sample a trajectory through the flatness map"},
     {"plan", flatflight::cli::cmd_plan, "plan a minimum-snap trajectory through waypoints"},
     {"basin", flatflight::cli::cmd_basin, "estimate a controller's basin of attraction"},
-    {"report", flatflight::cli::cmd_report, "rebuild report.html (and --figures) from a run's outputs"},
+    {"report", flatflight::cli::cmd_report,
+     "rebuild report.html (and --figures) from a run's outputs"},
 };
 
 void print_help() {

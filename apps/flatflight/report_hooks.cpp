@@ -46,7 +46,8 @@ int add_run_report(const std::string& command, io::OutputSet& outputs,
     return 0;
   }
   try {
-    outputs.add("report.html", io::report_html(io::report_data_json(outputs.staged_folder(), options)));
+    outputs.add("report.html",
+                io::report_html(io::report_data_json(outputs.staged_folder(), options)));
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "flatflight %s: error: report: %s\n", command.c_str(), e.what());

@@ -10,6 +10,16 @@ namespace flatflight::io {
 
 std::string flight_summary_json(const sim::FlightResult& f, const std::string& source) {
   const sim::FlightMetrics& m = f.metrics;
+  nlohmann::json criteria = nlohmann::json::array();
+  for (const sim::CriterionResult& c : f.criteria) {
+    // The report's criterion keys (docs/report.md); "series" draws the bound on that plot.
+    nlohmann::json j = {{"name", c.name},   {"window", c.window}, {"value", c.value},
+                        {"limit", c.bound}, {"comparison", "<="}, {"unit", c.unit},
+                        {"passed", c.pass}};
+    if (c.name == "max_position_error") j["series"] = "position_error";
+    if (c.name == "max_tilt") j["series"] = "tilt";
+    criteria.push_back(j);
+  }
   const nlohmann::json summary = {
       {"source", source},
       {"vehicle", f.vehicle},
@@ -27,8 +37,13 @@ std::string flight_summary_json(const sim::FlightResult& f, const std::string& s
       {"max_position_error_time_s", m.max_position_error_time},
       {"final_position_error_m", m.final_position_error},
       {"max_tilt_rad", m.max_tilt},
+      {"saturated_fraction", m.saturated_fraction},
+      {"start_position_offset_m", f.start.position},
+      {"start_velocity_offset_mps", f.start.velocity},
       {"diverged", f.simulation.diverged},
       {"message", f.simulation.message},
+      {"criteria", criteria},
+      {"passed", f.passed()},
   };
   return json_text(summary);
 }

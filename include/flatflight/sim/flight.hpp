@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "flatflight/control/controller.hpp"
 #include "flatflight/control/geometric.hpp"
@@ -27,6 +28,24 @@ const char* to_string(ControllerKind kind);
 ControllerKind controller_kind_from_name(std::string_view name,
                                          const std::string& field = "controller");
 
+// What a flight must meet to count as flown (exit 0 of `flatflight fly` and of a scenario).
+// Windows: the trajectory window is 0 <= t <= T (T the trajectory's duration), where the
+// vehicle tracks the moving reference; the run is 0 <= t <= T + settle. Every figure is taken
+// over the logged samples of its window.
+struct FlightCriteria {
+  double max_rms_position_error = 0.25;   // m, RMS over the trajectory window
+  double max_position_error = 0.5;        // m, maximum over the trajectory window
+  double max_final_position_error = 0.1;  // m, at the last sample of the run (t = T + settle)
+  double max_tilt = 1.5707963267948966;   // rad, angle of b3 from e3 over the run (pi/2: b3
+                                          // never points below the horizon)
+  // Fraction of the run's samples with a rotor's setpoint at its minimum or maximum speed.
+  double max_saturated_fraction = 0.25;
+  // The run must not stop early (a non-finite state, or beyond the simulator's bounds).
+  bool require_not_diverged = true;
+};
+// InputError naming the bound ("max_tilt", ...) for a negative or non-finite one.
+void validate(const FlightCriteria& criteria);
+
 struct FlightSettings {
   ControllerKind controller = ControllerKind::kGeometric;
   control::GeometricGains geometric_gains;
@@ -41,11 +60,65 @@ struct FlightSettings {
   // at hover speed.
   std::optional<model::State> initial;
   flatness::FeasibilityOptions feasibility;
+  FlightCriteria criteria;
 };
 
+// The ranges FlightSettings' numbers must lie in (docs/cli.md lists them with the options).
+inline constexpr double kMinControlRate = 1e-3, kMaxControlRate = 1e5;  // Hz
+inline constexpr double kMinPhysicsDt = 1e-7, kMaxPhysicsDt = 1.0;      // s
+inline constexpr double kMaxLogRate = 1e5;                              // Hz, and > 0
+inline constexpr double kMaxSettle = 1e5;                               // s
+// Work and memory caps, checked before a flight starts: physics steps of the whole run and
+// logged samples (each about 0.5 KB in memory and in log.csv).
+inline constexpr double kMaxPhysicsSteps = 2e8;
+inline constexpr double kMaxLogSamples = 2e7;
+
 // InputError naming the setting ("control_rate", "physics_dt", "log_rate", "settle") for a
-// value that is not finite or out of range. fly() calls it.
+// value that is not finite or outside its range above. fly() calls it.
 void validate(const FlightSettings& settings);
+
+// The work a flight of `trajectory_duration` seconds asks for, computed in long double so that
+// no product overflows: physics steps of the run (trajectory + settle) and logged samples.
+struct FlightWork {
+  long double physics_steps = 0;
+  long double log_samples = 0;
+};
+FlightWork estimate_work(double trajectory_duration, const FlightSettings& settings);
+// InputError("physics_dt", "... physics steps ... exceeds the cap ...") or ("log_rate", ...)
+// beyond kMaxPhysicsSteps / kMaxLogSamples; also for a log rate that leaves the trajectory
+// window without a sample (a figure is never computed from zero samples). fly() calls it.
+void check_work(double trajectory_duration, const FlightSettings& settings);
+
+// How far the vehicle's initial state is from the trajectory's start (t = 0): a trajectory
+// that starts moving while the vehicle starts at rest is flown from a jump in the reference.
+struct StartMismatch {
+  double position = 0.0;  // m, |p(0) - p_ref(0)|
+  double velocity = 0.0;  // m/s, |v(0) - v_ref(0)|
+  // Acceptable below these (a printed start point, an integrator's rounding).
+  static constexpr double kPositionTolerance = 0.05, kVelocityTolerance = 0.1;
+  bool acceptable() const {
+    return position <= kPositionTolerance && velocity <= kVelocityTolerance;
+  }
+  std::string describe() const;  // "the vehicle starts 0 m and 10 m/s from the trajectory's start"
+};
+// The vehicle's initial state fly() uses: settings.initial, or at rest at the trajectory's
+// start, level, headed along its initial yaw, rotors at hover speed.
+model::State initial_state(const model::Vehicle& vehicle,
+                           const trajectory::PiecewisePolynomial& trajectory,
+                           const FlightSettings& settings);
+StartMismatch start_mismatch(const model::Vehicle& vehicle,
+                             const trajectory::PiecewisePolynomial& trajectory,
+                             const FlightSettings& settings);
+
+struct CriterionResult {
+  std::string name;    // "rms_position_error", "max_position_error", "final_position_error",
+                       // "max_tilt", "saturated_fraction", "diverged"
+  std::string window;  // "trajectory", "run", "end"
+  double value = 0.0;  // measured (for "diverged": 1 if it did, 0 if not)
+  double bound = 0.0;  // value <= bound passes
+  std::string unit;    // "m", "rad", "", ...
+  bool pass = false;
+};
 
 // The controller the settings choose: geometric or hover, wrapped in
 // control::MotorLagCompensated when motor_lag_compensation is set.
@@ -55,14 +128,18 @@ control::AnyController make_controller(const model::Vehicle& vehicle,
 // What a flight measured. Pass criteria (final and maximum position error, tilt, rotor
 // saturation, divergence) are to be evaluated from these numbers, not from the log.
 struct FlightMetrics {
-  double duration = 0.0;                 // s, of the trajectory (the run lasts + settle)
-  double max_speed = 0.0;                // m/s, of the trajectory (exact maximum)
-  double max_acceleration = 0.0;         // m/s^2, of the trajectory (exact maximum)
-  double rms_position_error = 0.0;       // m, over the logged samples with t <= duration
-  double max_position_error = 0.0;       // m, over all logged samples
+  double duration = 0.0;          // s, of the trajectory (the run lasts + settle)
+  double max_speed = 0.0;         // m/s, of the trajectory (exact maximum)
+  double max_acceleration = 0.0;  // m/s^2, of the trajectory (exact maximum)
+  // Over the trajectory window (the logged samples with t <= duration): RMS and maximum.
+  double rms_position_error = 0.0;       // m
+  double max_position_error = 0.0;       // m
   double max_position_error_time = 0.0;  // s
-  double final_position_error = 0.0;     // m, last logged sample
-  double max_tilt = 0.0;                 // rad, angle of b3 from e3 over the logged samples
+  double final_position_error = 0.0;     // m, last logged sample (t = duration + settle)
+  // Over the run (every logged sample).
+  double max_tilt = 0.0;            // rad, angle of b3 from e3
+  double saturated_fraction = 0.0;  // of samples with a rotor setpoint at a speed limit
+  std::size_t trajectory_samples = 0, run_samples = 0;
 };
 
 struct FlightResult {
@@ -74,14 +151,23 @@ struct FlightResult {
   // attitude_error (rad, to the reference's own attitude).
   Result simulation;
   FlightMetrics metrics;
+  StartMismatch start;                    // of the initial state to the trajectory's start
+  std::vector<CriterionResult> criteria;  // evaluated against FlightSettings' criteria
+
+  bool passed() const;  // every criterion passed
 
   const Log& log() const { return simulation.logs[0]; }
   bool diverged() const { return simulation.diverged; }
 };
 
-// Throws InputError for bad settings or a trajectory of dimension other than 3 or 4 (or one
-// that is empty). An infeasible trajectory is flown anyway (the log shows what the limits
-// did); divergence is reported in simulation.diverged / message, not thrown.
+// Evaluates the criteria from the metrics and the simulation's outcome.
+std::vector<CriterionResult> evaluate(const FlightCriteria& criteria, const FlightMetrics& metrics,
+                                      bool diverged);
+
+// Throws InputError for bad settings or criteria, work beyond the caps, or a trajectory of
+// dimension other than 3 or 4 (or one that is empty). An infeasible trajectory is flown anyway (the
+// log shows what the limits did); divergence is reported in simulation.diverged / message, not
+// thrown.
 FlightResult fly(const model::Vehicle& vehicle, const trajectory::PiecewisePolynomial& trajectory,
                  const FlightSettings& settings = {});
 
