@@ -63,6 +63,7 @@ if(FLATFLIGHT_BUILD_APPS)
   set_target_properties(flatflight_cli PROPERTIES OUTPUT_NAME flatflight)
   target_link_libraries(flatflight_cli PRIVATE flatflight yaml-cpp nlohmann_json::nlohmann_json)
   target_compile_options(flatflight_cli PRIVATE ${FLATFLIGHT_WARNINGS})
+  target_compile_definitions(flatflight_cli PRIVATE FLATFLIGHT_VERSION="${PROJECT_VERSION}")
   install(TARGETS flatflight_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
 

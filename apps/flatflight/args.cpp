@@ -2,7 +2,9 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 
 #include "flatflight/error.hpp"
@@ -44,6 +46,49 @@ void with_option_names(const std::map<std::string, std::string>& options,
     const auto it = options.find(e.field());
     if (it == options.end() || !e.file().empty()) throw;
     throw UsageError(it->second + ": " + e.message());
+  }
+}
+
+void check_input(const std::string& path, const std::string& what) {
+  if (path == "-") return;
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) return;  // the reader names a missing file
+  if (!std::filesystem::is_regular_file(status)) {
+    throw UsageError(what + ": " + quote_token(path) +
+                     " is not a regular file (give a file, or - for standard input)");
+  }
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && static_cast<double>(size) > kMaxInputBytes) {
+    throw UsageError(what + ": " + quote_token(path) + " holds " +
+                     format_number(static_cast<double>(size), 3) + " bytes, beyond the cap of " +
+                     format_number(kMaxInputBytes, 3));
+  }
+}
+
+std::string read_stdin(const std::string& what) {
+  std::string text;
+  char buf[65536];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof(buf), stdin)) > 0) {
+    text.append(buf, n);
+    if (static_cast<double>(text.size()) > kMaxInputBytes) {
+      throw UsageError(what + ": standard input holds more than " +
+                       format_number(kMaxInputBytes, 3) + " bytes, the cap");
+    }
+  }
+  if (std::ferror(stdin)) throw std::runtime_error(what + ": cannot read standard input");
+  return text;
+}
+
+io::WaypointFile read_waypoints_or_stdin(const std::string& path) {
+  if (path == "-") return io::parse_waypoints_yaml(read_stdin("WAYPOINTS"), "-");
+  return io::read_waypoints(path);
+}
+
+void write_stdout(const std::string& text) {
+  if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0) {
+    throw std::runtime_error("cannot write to standard output");
   }
 }
 

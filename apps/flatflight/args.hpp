@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "flatflight/io/waypoints.hpp"
+
 namespace flatflight::cli {
 
 // The one exit-code table (docs/errors.md), used by every command.
@@ -17,6 +19,9 @@ inline constexpr int kExitBadInput = 1;         // bad input in a file or parame
 inline constexpr int kExitUsage = 2;            // usage: option, value, range, work cap
 inline constexpr int kExitBeyondLimits = 3;     // written, but beyond the vehicle's limits
 inline constexpr int kExitCriterionFailed = 4;  // ran and written, but a criterion failed
+
+// The largest output a command builds in memory before writing it atomically (bytes).
+inline constexpr double kMaxOutputBytes = 2e9;
 
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -61,6 +66,20 @@ double in_range(const Args& args, const std::string& name, double lo, double hi,
 // a UsageError naming that option: "--physics-dt: must be in [1e-07, 1] s, got 1e-09".
 void with_option_names(const std::map<std::string, std::string>& options,
                        const std::function<void()>& check);
+
+// The largest input file a command reads (bytes).
+inline constexpr double kMaxInputBytes = 256e6;
+
+// Refuses, before any reading, an input that is not a regular file (a device such as
+// /dev/zero, a folder) or is larger than kMaxInputBytes; `what` names the option or argument.
+// "-" (standard input) passes.
+void check_input(const std::string& path, const std::string& what);
+// Standard input, at most kMaxInputBytes ("-" as an input file).
+std::string read_stdin(const std::string& what);
+// A waypoint file (io::read_waypoints), or YAML from standard input for "-".
+io::WaypointFile read_waypoints_or_stdin(const std::string& path);
+// Writes text to standard output ("-" as an output file); throws on a failed write.
+void write_stdout(const std::string& text);
 
 // "Usage: ..." text with one line per option.
 std::string format_help(const std::string& usage, const std::string& summary,

@@ -82,11 +82,10 @@ int cmd_basin(const Arguments& argv) {
   o.max_body_rate = args.number_or("max-rate", 20.0);
   o.duration = args.number_or("duration", 5.0);
   const long threads = args.integer_or("threads", 0);
-  if (threads < 0 || threads > 1024) throw InputError("threads", "must be in [0, 1024]");
+  if (threads < 0 || threads > 1024) throw UsageError("--threads: must be in [0, 1024]");
   o.threads = static_cast<int>(threads);
-  if (o.trials > 10'000'000) throw InputError("trials", "at most 10000000");
-  const double scale = args.number_or("scale", 1.0);
-  if (!(scale > 0.0)) throw InputError("scale", "must be positive");
+  if (o.trials > 10'000'000) throw UsageError("--trials: at most 10000000");
+  const double scale = in_range(args, "scale", 1e-3, 1e3, 1.0);
   model::VehicleParams params =
       model::scale_geometrically(model::preset_params(vehicle_name), scale);
   if (args.has("ideal-rotors")) {
@@ -105,7 +104,11 @@ int cmd_basin(const Arguments& argv) {
     o.criterion.speed *= time;
     o.criterion.body_rate /= time;
   }
-  sim::validate(o);
+  with_option_names({{"trials", "--trials"},
+                     {"max_body_rate", "--max-rate"},
+                     {"duration", "--duration"},
+                     {"threads", "--threads"}},
+                    [&] { sim::validate(o); });
   // Refuses an output folder that cannot be replaced as a whole before the trials run.
   io::OutputSet outputs(out_dir, {"trials.csv", "summary.json", "report.html"},
                         {.inputs = {}, .field = "--out"});

@@ -70,6 +70,7 @@ int cmd_flat(const Arguments& argv) {
   std::optional<flatness::SinusoidalReference> reference;
   double available = 0.0;
   if (args.has("trajectory")) {
+    check_input(args.string("trajectory"), "--trajectory");
     polynomial = io::read_trajectory(args.string("trajectory"));
     if (polynomial->dimension() != 3 && polynomial->dimension() != 4) {
       throw InputError("trajectory",
@@ -93,6 +94,15 @@ int cmd_flat(const Arguments& argv) {
   }
   const double steps = std::floor(duration * rate * (1.0 + 1e-12));
   if (steps > 1e8) throw UsageError("--rate: more than 1e8 samples requested");
+  // The CSV is built in memory before its atomic write: at most 25 bytes a number.
+  const double columns = 39.0 + vehicle.rotor_count();
+  const double bytes = (steps + 1.0) * columns * 25.0;
+  if (bytes > kMaxOutputBytes) {
+    throw UsageError("--rate: " + format_number(rate) + " Hz over " + format_number(duration) +
+                     " s is " + format_number(steps + 1.0, 3) + " samples, about " +
+                     format_number(bytes, 2) + " bytes of CSV, beyond the cap of " +
+                     format_number(kMaxOutputBytes, 2) + " bytes (lower --rate or --duration)");
+  }
   const long count = static_cast<long>(steps) + 1;
 
   std::string csv = kHeader;
@@ -128,21 +138,27 @@ int cmd_flat(const Arguments& argv) {
     max_force = std::max(max_force, s.rotor_forces.maxCoeff());
     min_force = std::min(min_force, s.rotor_forces.minCoeff());
   }
-  io::write_file_atomically(out, csv);
+  if (out == "-") {
+    write_stdout(csv);
+  } else {
+    io::write_file_atomically(out, csv);
+  }
 
   const flatness::FeasibilityReport report =
       polynomial ? flatness::check_feasibility(*polynomial, vehicle)
                  : flatness::check_feasibility([&](double t) { return reference->at(t); }, duration,
                                                reference->bounds(), vehicle);
-  std::printf("wrote %ld samples over %s s to %s\n", count, io::format_double(duration).c_str(),
-              out.c_str());
-  std::printf("rotor forces sampled: %.6g .. %.6g N (limits %.6g .. %.6g N)\n", min_force,
-              max_force, vehicle.force_min().minCoeff(), vehicle.force_max().maxCoeff());
-  std::printf("feasibility on [0, %s] s for the %s: %s\n",
-              io::format_double(polynomial ? available : duration).c_str(), vehicle.name().c_str(),
-              report.describe().c_str());
+  // With --out - the samples are standard output; the summary goes to standard error.
+  FILE* summary = out == "-" ? stderr : stdout;
+  std::fprintf(summary, "wrote %ld samples over %s s to %s\n", count,
+               io::format_double(duration).c_str(), out.c_str());
+  std::fprintf(summary, "rotor forces sampled: %.6g .. %.6g N (limits %.6g .. %.6g N)\n", min_force,
+               max_force, vehicle.force_min().minCoeff(), vehicle.force_max().maxCoeff());
+  std::fprintf(summary, "feasibility on [0, %s] s for the %s: %s\n",
+               io::format_double(polynomial ? available : duration).c_str(), vehicle.name().c_str(),
+               report.describe().c_str());
   // The samples are written either way; exit 3 says the vehicle cannot fly them.
-  return report.feasible ? 0 : 3;
+  return report.feasible ? kExitDone : kExitBeyondLimits;
 }
 
 }  // namespace flatflight::cli

@@ -17,11 +17,13 @@
 #include "flatflight/io/flight_files.hpp"
 #include "flatflight/io/output_set.hpp"
 #include "flatflight/io/trajectory_files.hpp"
+#include "flatflight/io/trajectory_json.hpp"
 #include "flatflight/io/waypoints.hpp"
 #include "flatflight/model/presets.hpp"
 #include "flatflight/planning/waypoint_problem.hpp"
 #include "flatflight/sim/flight.hpp"
 #include "flatflight/trajectory/derivative_order.hpp"
+#include "progress.hpp"
 #include "report_hooks.hpp"
 
 namespace flatflight::cli {
@@ -159,10 +161,13 @@ int cmd_fly(const Arguments& argv) {
   trajectory::PiecewisePolynomial traj;
   if (from_file) {
     std::vector<std::string> warnings;
-    traj = io::read_trajectory(source, &warnings);
+    check_input(source, "--trajectory");
+    traj = source == "-" ? io::parse_trajectory_json(read_stdin("--trajectory"), "-", &warnings)
+                         : io::read_trajectory(source, &warnings);
     for (const auto& w : warnings) std::fprintf(stderr, "flatflight fly: warning: %s\n", w.c_str());
   } else {
-    const io::WaypointFile file = io::read_waypoints(source);
+    check_input(source, "WAYPOINTS");
+    const io::WaypointFile file = read_waypoints_or_stdin(source);
     const planning::PlannedTrajectory plan = planning::plan_waypoints(file);
     traj = plan.trajectory;
     std::printf("plan: %zu waypoints from %s, %s, %d pieces, %s s, cost %s\n",
@@ -170,6 +175,7 @@ int cmd_fly(const Arguments& argv) {
                 traj.piece_count(), g(traj.total_duration()).c_str(), g(plan.cost).c_str());
   }
 
+  sim::check_flyable(traj);
   // Bounded work before any: steps and samples from the trajectory's duration.
   with_option_names({{"physics_dt", "--physics-dt"}, {"log_rate", "--log-rate"}},
                     [&] { sim::check_work(traj.total_duration(), settings); });
@@ -180,7 +186,13 @@ int cmd_fly(const Arguments& argv) {
   }
 
   // 2. and 3. Feasibility through the flatness map, then the flight.
-  const sim::FlightResult flight = sim::fly(vehicle, traj, settings);
+  sim::FlightResult flight;
+  {
+    ProgressBar bar("flatflight fly: flying");
+    sim::FlightSettings with_progress = settings;
+    with_progress.progress = bar.callback();
+    flight = sim::fly(vehicle, traj, with_progress);
+  }
   const sim::FlightMetrics& m = flight.metrics;
   const flatness::FeasibilityReport& feasibility = flight.feasibility;
   std::printf("trajectory: max speed %s m/s, max acceleration %s m/s^2\n", g(m.max_speed).c_str(),

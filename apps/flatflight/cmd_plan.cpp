@@ -83,8 +83,9 @@ int cmd_plan(const Arguments& argv) {
   if (args.has("max-pieces") && max_pieces < 1) throw UsageError("--max-pieces: must be >= 1");
 
   const std::filesystem::path input = args.positionals()[0];
+  check_input(input, "WAYPOINTS");
   io::refuse_output_over_inputs(out, std::span(&input, 1), "--out");
-  const io::WaypointFile file = io::read_waypoints(input);
+  const io::WaypointFile file = read_waypoints_or_stdin(input);
   int order = file.order.value_or(planning::kDefaultOrder);
   if (args.has("order")) {
     try {

@@ -1,13 +1,14 @@
 // flatflight sim: open-loop simulation with rotor speeds held, for checking the physics
 // against other simulators.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "flatflight/error.hpp"
 #include "flatflight/io/log_csv.hpp"
-#include "flatflight/math/so3.hpp"
 #include "flatflight/model/presets.hpp"
 #include "flatflight/sim/simulator.hpp"
 
@@ -59,9 +60,9 @@ int cmd_sim(const Arguments& argv) {
     const model::Rotor& r = vehicle.rotor(i);
     const double v = speeds[static_cast<std::size_t>(i)];
     if (v < r.min_speed || v > r.max_speed) {
-      throw UsageError("--rotor-speeds item " + std::to_string(i + 1) + ": " + std::to_string(v) +
+      throw UsageError("--rotor-speeds item " + std::to_string(i + 1) + ": " + format_number(v) +
                        " rad/s is outside the " + vehicle.name() + "'s range [" +
-                       std::to_string(r.min_speed) + ", " + std::to_string(r.max_speed) + "]");
+                       format_number(r.min_speed) + ", " + format_number(r.max_speed) + "]");
     }
     w[i] = v;
   }
@@ -73,14 +74,23 @@ int cmd_sim(const Arguments& argv) {
   if (!(physics_dt > 0.0) || physics_dt > duration) {
     throw UsageError("--physics-dt: must be positive and at most the duration");
   }
+  // The simulator takes whole steps: a duration that is not a whole number of them would
+  // stop early and say it ran the duration.
+  const double steps = duration / physics_dt;
+  if (std::abs(steps - std::round(steps)) > 1e-9 * steps) {
+    throw UsageError("--physics-dt: " + format_number(physics_dt) +
+                     " s does not divide --duration " + format_number(duration) +
+                     " s (the run would stop at " + format_number(std::floor(steps) * physics_dt) +
+                     " s)");
+  }
   // Bounded so that a typo cannot ask for more memory than the machine has.
   if (duration / physics_dt > 1e9) {
-    throw UsageError("--duration: " + std::to_string(duration) + " s at a physics step of " +
-                     std::to_string(physics_dt) + " s is more than 1e9 steps");
+    throw UsageError("--duration: " + format_number(duration) + " s at a physics step of " +
+                     format_number(physics_dt) + " s is more than 1e9 steps");
   }
   if (duration * rate > 1e7) {
-    throw UsageError("--duration: " + std::to_string(duration) + " s at --rate " +
-                     std::to_string(rate) + " Hz is more than 1e7 log samples");
+    throw UsageError("--duration: " + format_number(duration) + " s at --rate " +
+                     format_number(rate) + " Hz is more than 1e7 log samples");
   }
   const std::string out = args.string("out");
 
@@ -94,19 +104,27 @@ int cmd_sim(const Arguments& argv) {
   options.physics_dt = physics_dt;
   options.log_rate = rate;
   const sim::Result result = sim::simulate(agents, options);
-  io::write_log_csv(out, result.logs[0]);
+  if (out == "-") {
+    write_stdout(io::log_to_csv(result.logs[0]));
+  } else {
+    io::write_log_csv(out, result.logs[0]);
+  }
+  // With --out - the log is standard output; the summary goes to standard error.
+  FILE* summary = out == "-" ? stderr : stdout;
 
   const model::State& s = result.final_states[0];
-  const double angle = math::rotation_angle(s.R_WB);
-  std::printf("flatflight sim: %s open loop, %.4g s, physics step %.3g s\n", vehicle.name().c_str(),
-              duration, physics_dt);
-  std::printf("  final position  [%.6g, %.6g, %.6g] m\n", s.position.x(), s.position.y(),
-              s.position.z());
-  std::printf("  final velocity  [%.6g, %.6g, %.6g] m/s\n", s.velocity.x(), s.velocity.y(),
-              s.velocity.z());
-  std::printf("  final attitude  %.6g rad from level, body rates [%.6g, %.6g, %.6g] rad/s\n", angle,
-              s.omega_B.x(), s.omega_B.y(), s.omega_B.z());
-  std::printf("  log: %s (%zu samples)\n", out.c_str(), result.logs[0].samples.size());
+  // Tilt: the angle of b3 from e3 (a yaw alone leaves it level).
+  const double tilt = std::acos(std::clamp(s.R_WB(2, 2), -1.0, 1.0));
+  std::fprintf(summary, "flatflight sim: %s open loop, %.4g s, physics step %.3g s\n",
+               vehicle.name().c_str(), duration, physics_dt);
+  std::fprintf(summary, "  final position  [%.6g, %.6g, %.6g] m\n", s.position.x(), s.position.y(),
+               s.position.z());
+  std::fprintf(summary, "  final velocity  [%.6g, %.6g, %.6g] m/s\n", s.velocity.x(),
+               s.velocity.y(), s.velocity.z());
+  std::fprintf(summary,
+               "  final tilt      %.6g rad from level, body rates [%.6g, %.6g, %.6g] rad/s\n", tilt,
+               s.omega_B.x(), s.omega_B.y(), s.omega_B.z());
+  std::fprintf(summary, "  log: %s (%zu samples)\n", out.c_str(), result.logs[0].samples.size());
   if (result.diverged) {
     std::fprintf(stderr, "flatflight sim: error: %s (log kept up to then)\n",
                  result.message.c_str());

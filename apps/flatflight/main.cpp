@@ -29,7 +29,11 @@ constexpr Subcommand kSubcommands[] = {
 void print_help() {
   std::printf("Usage: flatflight COMMAND [OPTIONS]\n\nCommands:\n");
   for (const auto& c : kSubcommands) std::printf("  %-8s %s\n", c.name, c.summary);
-  std::printf("\nRun 'flatflight COMMAND --help' for a command's options.\n");
+  std::printf(
+      "\nRun 'flatflight COMMAND --help' for a command's options; 'flatflight "
+      "--version' prints the version.\nExit codes: 0 done and every criterion passed, "
+      "1 bad input or failed write, 2 usage, 3 beyond the vehicle's limits, 4 a "
+      "criterion failed (docs/errors.md).\n");
 }
 
 }  // namespace
@@ -40,6 +44,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string name = argv[1];
+  if (name == "--version") {
+    std::printf("flatflight %s\n", FLATFLIGHT_VERSION);
+    return 0;
+  }
   if (name == "--help" || name == "-h" || name == "help") {
     print_help();
     return 0;
@@ -51,13 +59,13 @@ int main(int argc, char** argv) {
       return c.run(args);
     } catch (const flatflight::cli::UsageError& e) {
       std::fprintf(stderr, "flatflight %s: error: %s\n", c.name, e.what());
-      return 2;
+      return flatflight::cli::kExitUsage;
     } catch (const flatflight::InputError& e) {
       std::fprintf(stderr, "flatflight %s: error: %s\n", c.name, e.what());
-      return 1;
+      return flatflight::cli::kExitBadInput;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "flatflight %s: error: %s\n", c.name, e.what());
-      return 1;
+      return flatflight::cli::kExitBadInput;
     }
   }
   std::fprintf(stderr, "flatflight: error: unknown command '%s' (see flatflight --help)\n",

@@ -145,12 +145,28 @@ control::AnyController make_controller(const model::Vehicle& vehicle, const Flig
   return c;
 }
 
-FlightResult fly(const model::Vehicle& vehicle, const trajectory::PiecewisePolynomial& traj,
-                 const FlightSettings& settings) {
+void check_flyable(const trajectory::PiecewisePolynomial& traj) {
   if (traj.dimension() != 3 && traj.dimension() != 4) {
     throw InputError("trajectory", "must have 3 (x, y, z) or 4 (x, y, z, yaw) dimensions, has " +
                                        std::to_string(traj.dimension()));
   }
+  // A reference beyond the simulator's divergence bounds cannot be flown; a feasibility
+  // check against a vehicle without a speed limit would call it "within every limit".
+  const Options bounds;
+  const double max_position = trajectory::max_norm(traj, 0, 0, 3, 1e-9).value;
+  const double max_speed = trajectory::max_norm(traj, 1, 0, 3, 1e-9).value;
+  if (!(max_position <= bounds.max_position) || !(max_speed <= bounds.max_speed)) {
+    throw InputError("trajectory", "reaches " + format_number(max_position, 3) + " m and " +
+                                       format_number(max_speed, 3) +
+                                       " m/s, beyond the simulator's bounds (" +
+                                       format_number(bounds.max_position) + " m, " +
+                                       format_number(bounds.max_speed) + " m/s)");
+  }
+}
+
+FlightResult fly(const model::Vehicle& vehicle, const trajectory::PiecewisePolynomial& traj,
+                 const FlightSettings& settings) {
+  check_flyable(traj);
   validate(settings);
   check_work(traj.total_duration(), settings);
   FlightResult out;
@@ -204,6 +220,7 @@ FlightResult fly(const model::Vehicle& vehicle, const trajectory::PiecewisePolyn
   sim_options.duration = T + settings.settle;
   sim_options.physics_dt = settings.physics_dt;
   sim_options.log_rate = settings.log_rate;
+  sim_options.progress = settings.progress;
   out.simulation = simulate(agents, sim_options);
 
   const Log& log = out.simulation.logs[0];

@@ -34,8 +34,17 @@ void validate(const MonteCarloOptions& o) {
   if (!(o.max_body_rate >= 0.0) || !std::isfinite(o.max_body_rate)) {
     throw InputError("max_body_rate", "must be finite and >= 0");
   }
+  // Beyond the divergence bound every trial would stop at t = 0.
+  if (o.max_body_rate > o.max_body_rate_bound) {
+    throw InputError("max_body_rate", "must be in [0, " + format_number(o.max_body_rate_bound) +
+                                          "] rad/s, got " + format_number(o.max_body_rate));
+  }
   if (!(o.duration > 0.0) || !std::isfinite(o.duration)) {
     throw InputError("duration", "must be positive and finite");
+  }
+  if (o.duration > kMaxTrialDuration) {
+    throw InputError("duration", "must be in (0, " + format_number(kMaxTrialDuration) +
+                                     "] s, got " + format_number(o.duration));
   }
   if (!(o.control_rate > 0.0) || !std::isfinite(o.control_rate)) {
     throw InputError("control_rate", "must be positive and finite");
@@ -46,6 +55,16 @@ void validate(const MonteCarloOptions& o) {
   const double ratio = 1.0 / (o.control_rate * o.physics_dt);
   if (std::round(ratio) < 1.0 || std::abs(ratio - std::round(ratio)) > 1e-9 * ratio) {
     throw InputError("physics_dt", "the control period must be a whole number of physics steps");
+  }
+  // Step counts in long double: duration * rate may not fit a long (1e20 s wrapped negative).
+  const long double steps = static_cast<long double>(o.trials) * o.duration / o.physics_dt;
+  if (steps > kMaxMonteCarloSteps) {
+    throw InputError("duration", format_number(static_cast<double>(o.trials)) + " trials of " +
+                                     format_number(o.duration) + " s at a physics step of " +
+                                     format_number(o.physics_dt) + " s are " +
+                                     format_number(static_cast<double>(steps), 3) +
+                                     " physics steps, beyond the cap of " +
+                                     format_number(kMaxMonteCarloSteps));
   }
   const ConvergenceCriterion& c = o.criterion;
   if (!(c.attitude > 0.0 && c.body_rate > 0.0 && c.speed > 0.0 && c.position > 0.0 &&

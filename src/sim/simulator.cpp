@@ -115,9 +115,12 @@ Result simulate(const std::vector<Agent>& agents, const Options& o) {
     }
   }
   std::size_t next_impulse = 0;
+  // About a thousand progress calls per run, whatever its length.
+  const long progress_every = std::max(1L, steps / 1000);
 
   for (long k = 0;; ++k) {
     const double t = static_cast<double>(k) * dt;
+    if (o.progress && (k % progress_every == 0 || k == steps)) o.progress(k, steps);
     for (std::size_t i = 0; i < agents.size(); ++i) {
       Running& r = run[i];
       if (k % r.steps_per_control == 0) {

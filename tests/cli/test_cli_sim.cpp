@@ -59,7 +59,7 @@ TEST(CliSim, BadFlagsGiveOneClearLineAndANonZeroExit) {
       {"sim --vehicle crazyflie --rotor-speeds 1,2,3,abc --duration 1 --out /tmp/x.csv",
        "--rotor-speeds item 4: expected a number, got 'abc'"},
       {"sim --vehicle crazyflie --rotor-speeds 1,2,3,9000 --duration 1 --out /tmp/x.csv",
-       "--rotor-speeds item 4: 9000.000000 rad/s is outside"},
+       "--rotor-speeds item 4: 9000 rad/s is outside"},
       {"sim --vehicle blimp --rotor-speeds 1,2,3,4 --duration 1 --out /tmp/x.csv",
        "vehicle: unknown preset 'blimp'"},
       {"sim --vehicle crazyflie --rotor-speeds 1,2,3,4 --duration -1 --out /tmp/x.csv",

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "../support/run_cli.hpp"
+#include "flatflight/error.hpp"
 #include "flatflight/io/atomic_file.hpp"
 #include "flatflight/model/presets.hpp"
 
@@ -88,9 +89,20 @@ TEST(BadCli, WrongTypesAndCounts) {
   expect_cli(sim_args("--duration 1 --initial-omega 1,2"), 2,
              "flatflight sim: error: --initial-omega: expected 3 numbers, got 2");
   expect_cli("sim --vehicle crazyflie --rotor-speeds 1,2,3,1e6 --duration 1 --out x.csv", 2,
-             "flatflight sim: error: --rotor-speeds item 4: 1000000.000000 rad/s is outside the "
-             "crazyflie's range [0.000000, " +
-                 std::to_string(model::preset("crazyflie").rotor(3).max_speed) + "]");
+             "flatflight sim: error: --rotor-speeds item 4: 1e+06 rad/s is outside the "
+             "crazyflie's range [0, " +
+                 format_number(model::preset("crazyflie").rotor(3).max_speed) + "]");
+}
+
+// Class 6: the run lasts what it says (a step that does not divide the duration is refused),
+// and the final attitude is the tilt (a yaw alone is level).
+TEST(BadCli, SimDurationAndTilt) {
+  expect_cli(sim_args("--duration 1 --physics-dt 0.3"), 2,
+             "flatflight sim: error: --physics-dt: 0.3 s does not divide --duration 1 s (the run "
+             "would stop at 0.9 s)");
+  const auto r = run_cli(sim_args("--duration 0.5 --initial-omega 0,0,4"));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("final tilt      0 rad from level"), std::string::npos) << r.output;
 }
 
 TEST(BadCli, MissingRequiredOptions) {

@@ -135,17 +135,33 @@ TEST(BadCliFiles, FlyAndBasin) {
              "flatflight fly: error: vehicle: unknown preset 'mavic' (known: crazyflie, "
              "hummingbird, plus, pico)");
   const std::string b = (dir() / "basin_out").string();
-  expect_cli("basin --vehicle crazyflie --controller geometric --trials 0 --out " + b, 1,
-             "flatflight basin: error: trials: must be at least 1");
+  expect_cli("basin --vehicle crazyflie --controller geometric --trials 0 --out " + b, 2,
+             "flatflight basin: error: --trials: must be at least 1");
   expect_cli(
       "basin --vehicle crazyflie --controller geometric --trials 10 --duration nan --out " + b, 2,
       "flatflight basin: error: --duration: must be finite, got 'nan'");
   expect_cli(
-      "basin --vehicle crazyflie --controller geometric --trials 10 --duration -1 --out " + b, 1,
-      "flatflight basin: error: duration: must be positive and finite");
+      "basin --vehicle crazyflie --controller geometric --trials 10 --duration -1 --out " + b, 2,
+      "flatflight basin: error: --duration: must be positive and finite");
   expect_cli(
       "basin --vehicle crazyflie --controller geometric --trials 10 --max-rate inf --out " + b, 2,
       "flatflight basin: error: --max-rate: must be finite, got 'inf'");
+  // Class 1 and 4: a step count that would overflow, a rate beyond the divergence bound, a
+  // scale out of range, work beyond the cap; all before any trial.
+  expect_cli(
+      "basin --vehicle crazyflie --controller geometric --trials 1 --duration 1e20 --out " + b, 2,
+      "flatflight basin: error: --duration: must be in (0, 10000] s, got 1e+20");
+  expect_cli(
+      "basin --vehicle crazyflie --controller geometric --trials 10 --max-rate 1e308 --out " + b, 2,
+      "flatflight basin: error: --max-rate: must be in [0, 10000] rad/s, got 1e+308");
+  expect_cli("basin --vehicle crazyflie --controller geometric --scale 1e300 --out " + b, 2,
+             "flatflight basin: error: --scale: must be in [0.001, 1000], got 1e+300");
+  expect_cli(
+      "basin --vehicle crazyflie --controller geometric --trials 10000000 --duration 1e4 --out " +
+          b,
+      2,
+      "flatflight basin: error: --duration: 1e+07 trials of 10000 s at a physics step of 0.0005 s "
+      "are 2e+14 physics steps, beyond the cap of 2e+10");
   EXPECT_FALSE(fs::exists(b));
 }
 

@@ -61,6 +61,7 @@ struct FlightSettings {
   std::optional<model::State> initial;
   flatness::FeasibilityOptions feasibility;
   FlightCriteria criteria;
+  ProgressFn progress;  // physics steps of the run (Options::progress); empty: not called
 };
 
 // The ranges FlightSettings' numbers must lie in (docs/cli.md lists them with the options).
@@ -159,6 +160,11 @@ struct FlightResult {
   const Log& log() const { return simulation.logs[0]; }
   bool diverged() const { return simulation.diverged; }
 };
+
+// InputError("trajectory", ...) for a trajectory of dimension other than 3 or 4, or one whose
+// position or speed (exact maxima) is beyond the simulator's divergence bounds
+// (Options::max_position, max_speed) or not finite. fly() calls it.
+void check_flyable(const trajectory::PiecewisePolynomial& trajectory);
 
 // Evaluates the criteria from the metrics and the simulation's outcome.
 std::vector<CriterionResult> evaluate(const FlightCriteria& criteria, const FlightMetrics& metrics,

@@ -33,6 +33,10 @@ struct ConvergenceCriterion {
   double window = 0.5;     // s, at the end of the run
 };
 
+// Caps checked by validate(): seconds per trial, and physics steps over all trials.
+inline constexpr double kMaxTrialDuration = 1e4;
+inline constexpr double kMaxMonteCarloSteps = 2e10;
+
 struct MonteCarloOptions {
   long trials = 1000;
   std::uint64_t seed = 1;

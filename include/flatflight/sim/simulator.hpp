@@ -57,6 +57,10 @@ struct Impulse {
   Eigen::Vector3d angular_B = Eigen::Vector3d::Zero();  // N m s
 };
 
+// Progress of a long computation: `done` of `total` units (physics steps, trials) so far.
+// Called from the computing thread; it must be cheap (a progress bar, a cancellation flag).
+using ProgressFn = std::function<void(long done, long total)>;
+
 struct Options {
   double duration = 1.0;      // s
   double physics_dt = kDefaultPhysicsDt;  // s; each control period is a whole number of these
@@ -68,6 +72,7 @@ struct Options {
   double max_position = 1e4;  // m
   double max_speed = 1e3;     // m/s
   double max_body_rate = 1e4; // rad/s
+  ProgressFn progress;  // called about 1000 times a run and at its end; empty: never
 };
 
 struct LogSample {
