@@ -1,5 +1,7 @@
 // The CLI's argument parser (apps/flatflight/args.cpp): one argument per line of the input.
-// Bad arguments must be UsageErrors; numbers it returns must be finite.
+// Bad arguments must be UsageErrors; numbers it returns must be finite and come from decimal
+// text; a value never is an option ("--x"), except written --name=--x; after "--" everything
+// is positional; in_range never returns a value outside its range.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -30,10 +32,31 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const cli::Args args(argv, specs);
     (void)cli::format_help("fuzz", "fuzz", specs);
+    bool after_dash_dash = false;
+    std::size_t trailing = 0;
+    for (const auto& a : argv) {
+      if (after_dash_dash) ++trailing;
+      if (a == "--") after_dash_dash = true;
+    }
+    fuzz::require(args.positionals().size() >= trailing, "'--' did not end the options");
     for (const auto& s : specs) {
       try {
-        (void)args.string_or(s.name, "");
-        fuzz::require(std::isfinite(args.number_or(s.name, 0.0)), "non-finite number");
+        const std::string value = args.string_or(s.name, "");
+        bool inline_value = false;
+        for (const auto& a : argv) {
+          if (a == "--") break;
+          inline_value = inline_value || a.rfind("--" + s.name + "=", 0) == 0;
+        }
+        fuzz::require(inline_value || value.rfind("--", 0) != 0, "an option taken as a value");
+        const double number = args.number_or(s.name, 0.0);
+        fuzz::require(std::isfinite(number), "non-finite number");
+        fuzz::require(value.find_first_of("xX") == std::string::npos || !args.has(s.name),
+                      "hexadecimal text read as a number");
+      } catch (const cli::UsageError&) {
+      }
+      try {
+        const double v = cli::in_range(args, s.name, -1.0, 1.0, 0.0);
+        fuzz::require(v >= -1.0 && v <= 1.0, "in_range returned a value outside its range");
       } catch (const cli::UsageError&) {
       }
       try {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -27,6 +28,16 @@ fs::path write(const std::string& name, const std::string& text) {
   const fs::path p = scratch(name);
   std::ofstream(p) << text;
   return p;
+}
+
+// A one-piece trajectory: x = vx t, y = 0, z = 1 + vz t over `duration` seconds.
+fs::path line(const std::string& name, double duration, double vx, double vz) {
+  char text[400];
+  std::snprintf(text, sizeof(text),
+                R"({"format": "flatflight-trajectory", "version": 1, "dimension": 3, "degree": 1,)"
+                R"( "durations": [%.17g], "coefficients": [[[0, %.17g]], [[0, 0]], [[1, %.17g]]]})",
+                duration, vx, vz);
+  return write(name, text);
 }
 
 // A circle-like loop at up to 6 m/s, 12 m/s^2.
@@ -82,10 +93,7 @@ TEST(CliCriteria, OneHertzControlTiltsOverAndFails) {
 
 TEST(CliCriteria, AStartThatDoesNotMatchIsReportedBeforeFlying) {
   // Starts at 10 m/s along x while the vehicle starts at rest.
-  const fs::path t = write("fast_start.json",
-                           R"({"format": "flatflight-trajectory", "version": 1, "dimension": 3,)"
-                           R"( "degree": 1, "durations": [1],)"
-                           R"( "coefficients": [[[0, 10]], [[0, 0]], [[1, 1]]]})");
+  const fs::path t = line("fast_start.json", 1, 10, 1);
   const fs::path dir = scratch("fast_start");
   const auto r = run_cli("fly --trajectory " + t.string() + " --out " + dir.string());
   EXPECT_EQ(r.exit_code, 4) << r.output;
@@ -138,10 +146,7 @@ TEST(CliCriteria, RangesAndCapsAreCheckedBeforeWork) {
   expect("--control-rate 1e300", 2,
          "flatflight fly: error: --control-rate: must be in [0.001, 100000] Hz, got 1e+300");
 
-  const fs::path big =
-      write("big.json", R"({"format": "flatflight-trajectory", "version": 1, "dimension": 3,)"
-                        R"( "degree": 1, "durations": [1],)"
-                        R"( "coefficients": [[[0, 1e308]], [[0, 0]], [[1, 1]]]})");
+  const fs::path big = line("big.json", 1, 1e308, 1);
   const auto r = run_cli("fly --trajectory " + big.string() + " --out " + dir.string());
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_EQ(r.output,
@@ -180,10 +185,7 @@ TEST(CliCriteria, VersionAndTheExitCodeTableInTheHelp) {
 
 // Class 4: flat of a 1e6 s trajectory at 100 Hz would build a 1e11-byte CSV in memory.
 TEST(CliCriteria, FlatRefusesAnOutputBeyondTheMemoryCap) {
-  const fs::path t =
-      write("long.json", R"({"format": "flatflight-trajectory", "version": 1, "dimension": 3,)"
-                         R"( "degree": 1, "durations": [1e6],)"
-                         R"( "coefficients": [[[0, 1e-6]], [[0, 0]], [[1, 0]]]})");
+  const fs::path t = line("long.json", 1e6, 1e-6, 0);
   const fs::path out = scratch("long.csv");
   const auto r = run_cli("flat --trajectory " + t.string() +
                          " --vehicle crazyflie --rate 100 --out " + out.string());

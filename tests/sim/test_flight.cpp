@@ -172,7 +172,7 @@ TEST(FlightCriteria, TheHoverControllerOnAFastCircleFailsAndTheGeometricPasses) 
   EXPECT_EQ(hover.passed(), all);
 }
 
-// The progress callback counts the run's physics steps up to their total, about 1000 calls.
+// The progress callback counts the run's physics steps up to their total, 1000 to 2000 calls.
 TEST(FlightProgress, CountsPhysicsStepsToTheEnd) {
   const model::Vehicle v = model::preset("crazyflie");
   const trajectory::PiecewisePolynomial traj = three_waypoints();
@@ -191,7 +191,7 @@ TEST(FlightProgress, CountsPhysicsStepsToTheEnd) {
   EXPECT_NEAR(static_cast<double>(total),
               static_cast<double>(estimate_work(traj.total_duration(), s).physics_steps), 1.0);
   EXPECT_GE(calls, 1000);
-  EXPECT_LE(calls, 1002);
+  EXPECT_LE(calls, 2002);  // steps / (steps / 1000), rounded down, and the end
 }
 
 // A trajectory that starts at 2 m/s while the vehicle starts at rest: the mismatch is
