@@ -55,6 +55,27 @@ target_link_libraries(flatflight PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE yaml-cpp $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_options(flatflight PRIVATE ${FLATFLIGHT_WARNINGS})
 set_target_properties(flatflight PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME flatflight)
+# The batched kernels (src/sim/batch_kernel.cpp): sqrt without errno and arithmetic that
+# may be evaluated speculatively (no trapping), or GCC does not vectorise their loops; no
+# floating-point contraction, so that every instruction set the kernels are dispatched to
+# gives the same bits; with GCC, scheduling before register allocation, which spills less
+# (docs/performance.md).
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/sim/batch_kernel.cpp PROPERTIES
+  COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off;\
+$<$<CXX_COMPILER_ID:GNU>:-fschedule-insns>;$<$<CXX_COMPILER_ID:GNU>:-fsched-pressure>")
+
+# Optional MPI component: sim::ShardSession splits a Monte Carlo study across ranks
+# (mpirun -n K flatflight basin ...). On when MPI is found; the build works without it.
+find_package(MPI COMPONENTS CXX QUIET)
+include(CMakeDependentOption)
+cmake_dependent_option(FLATFLIGHT_MPI "Shard Monte Carlo studies across MPI ranks" ON
+  "MPI_CXX_FOUND" OFF)
+if(FLATFLIGHT_MPI)
+  target_link_libraries(flatflight PRIVATE MPI::MPI_CXX)
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/sim/batch_shard.cpp PROPERTIES
+    COMPILE_DEFINITIONS FLATFLIGHT_HAVE_MPI=1)
+endif()
+
 include(cmake/report.cmake)  # the report's bundle, embedded into the library
 
 if(FLATFLIGHT_BUILD_APPS)

@@ -1,4 +1,6 @@
 // flatflight basin: Monte Carlo estimate of a controller's basin of attraction about hover.
+// The geometric controller flies on the batched simulator; `mpirun -n K flatflight basin ...`
+// splits the trials across K ranks and writes the same files.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,6 +16,7 @@
 #include "flatflight/io/json_output.hpp"
 #include "flatflight/io/output_set.hpp"
 #include "flatflight/model/presets.hpp"
+#include "flatflight/sim/batch_shard.hpp"
 #include "flatflight/sim/monte_carlo.hpp"
 #include "report_hooks.hpp"
 
@@ -62,7 +65,10 @@ int cmd_basin(const Arguments& argv) {
   if (args.help_requested()) {
     std::printf("%s", format_help("flatflight basin --vehicle PRESET --controller geometric|hover "
                                   "--trials N --seed S --out DIR",
-                                  "Monte Carlo basin of attraction about hover.", kSpecs)
+                                  "Monte Carlo basin of attraction about hover. Under mpirun -n "
+                                  "K (built with MPI) the trials are split across K processes; "
+                                  "the files are the same.",
+                                  kSpecs)
                           .c_str());
     return 0;
   }
@@ -124,12 +130,20 @@ int cmd_basin(const Arguments& argv) {
   hover_gains.angle /= scale;
   hover_gains.velocity /= std::sqrt(scale);
   hover_gains.rate /= std::sqrt(scale);
-  const control::AnyController law =
-      controller_name == "geometric"
-          ? control::AnyController(control::GeometricController(vehicle, gains))
-          : control::AnyController(control::HoverController(vehicle, hover_gains));
-  const auto initial = sim::sample_initial_conditions(o);
-  const auto outcomes = sim::run_trials(vehicle, law, initial, gains, o);
+  const control::GeometricController geo(vehicle, gains);
+  const control::HoverController hov(vehicle, hover_gains);
+  // Under mpirun each rank flies its share of the trials; rank 0 gathers and writes. The
+  // geometric controller flies on the batched simulator.
+  sim::ShardSession shard;
+  const auto [first, last] = shard.share(o.trials);
+  std::vector<sim::TrialInitial> initial;
+  initial.reserve(static_cast<std::size_t>(last - first));
+  for (long i = first; i < last; ++i) initial.push_back(sim::sample_initial_condition(o, i));
+  const auto outcomes = shard.gather(controller_name == "geometric"
+                                         ? sim::run_trials(vehicle, geo, initial, gains, o)
+                                         : sim::run_trials(vehicle, hov, initial, gains, o),
+                                     o.trials);
+  if (shard.rank() != 0) return 0;
   const sim::BasinCounts n = sim::count(outcomes);
 
   io::CsvTable trials({"angle", "omega_norm", "guaranteed", "converged", "attitude_guaranteed",
