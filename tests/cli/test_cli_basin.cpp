@@ -84,10 +84,11 @@ TEST(CliBasin, RefusesBadInputAndWritesNothing) {
   const fs::path out = fresh_dir("bad");
   EXPECT_EQ(run("--vehicle nosuch --controller geometric --trials 2 --out " + out.string()), 1);
   EXPECT_EQ(run("--vehicle plus --controller pid --trials 2 --out " + out.string()), 1);
-  EXPECT_EQ(run("--vehicle plus --controller hover --trials 0 --out " + out.string()), 1);
+  // A value out of its range is usage (docs/errors.md): exit 2, like a malformed one.
+  EXPECT_EQ(run("--vehicle plus --controller hover --trials 0 --out " + out.string()), 2);
   EXPECT_EQ(run("--vehicle plus --controller hover --trials x --out " + out.string()), 2);
   EXPECT_EQ(run("--vehicle plus --controller hover --bogus 1 --out " + out.string()), 2);
-  EXPECT_EQ(run("--vehicle plus --controller hover --scale -1 --out " + out.string()), 1);
+  EXPECT_EQ(run("--vehicle plus --controller hover --scale -1 --out " + out.string()), 2);
   EXPECT_FALSE(fs::exists(out / "trials.csv"));
   EXPECT_FALSE(fs::exists(out / "summary.json"));
 }

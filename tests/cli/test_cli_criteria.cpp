@@ -127,7 +127,9 @@ TEST(CliCriteria, RangesAndCapsAreCheckedBeforeWork) {
   const auto expect = [&](const std::string& flags, int code, const std::string& message) {
     const auto r = run_cli("fly " + kWindow + " --out " + dir.string() + " " + flags);
     EXPECT_EQ(r.exit_code, code) << flags << "\n" << r.output;
-    EXPECT_EQ(r.output, message + "\n") << flags;
+    // The work caps need the trajectory's duration: its plan line may come before.
+    EXPECT_NE(r.output.find(message + "\n"), std::string::npos) << flags << "\n" << r.output;
+    EXPECT_EQ(r.output.find("criteria ("), std::string::npos) << flags;
     EXPECT_FALSE(fs::exists(dir)) << flags;
   };
   expect("--log-rate 0", 2, "flatflight fly: error: --log-rate: must be in (0, 100000] Hz, got 0");
