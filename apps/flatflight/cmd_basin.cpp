@@ -85,7 +85,8 @@ int cmd_basin(const Arguments& argv) {
   const long seed = args.integer_or("seed", 1);
   if (seed < 0) throw InputError("seed", "must be >= 0");
   o.seed = static_cast<std::uint64_t>(seed);
-  o.max_body_rate = args.number_or("max-rate", 20.0);
+  // Beyond the simulator's divergence bound every trial would stop at t = 0.
+  o.max_body_rate = in_range(args, "max-rate", 0.0, o.max_body_rate_bound, 20.0);
   o.duration = args.number_or("duration", 5.0);
   const long threads = args.integer_or("threads", 0);
   if (threads < 0 || threads > 1024) throw UsageError("--threads: must be in [0, 1024]");

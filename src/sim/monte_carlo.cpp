@@ -35,11 +35,6 @@ void validate(const MonteCarloOptions& o) {
   if (!(o.max_body_rate >= 0.0) || !std::isfinite(o.max_body_rate)) {
     throw InputError("max_body_rate", "must be finite and >= 0");
   }
-  // Beyond the divergence bound every trial would stop at t = 0.
-  if (o.max_body_rate > o.max_body_rate_bound) {
-    throw InputError("max_body_rate", "must be in [0, " + format_number(o.max_body_rate_bound) +
-                                          "] rad/s, got " + format_number(o.max_body_rate));
-  }
   if (!(o.duration > 0.0) || !std::isfinite(o.duration)) {
     throw InputError("duration", "must be positive and finite");
   }

@@ -153,7 +153,7 @@ TEST(BadCliFiles, FlyAndBasin) {
       "flatflight basin: error: --duration: must be in (0, 10000] s, got 1e+20");
   expect_cli(
       "basin --vehicle crazyflie --controller geometric --trials 10 --max-rate 1e308 --out " + b, 2,
-      "flatflight basin: error: --max-rate: must be in [0, 10000] rad/s, got 1e+308");
+      "flatflight basin: error: --max-rate: must be in [0, 10000], got 1e+308");
   expect_cli("basin --vehicle crazyflie --controller geometric --scale 1e300 --out " + b, 2,
              "flatflight basin: error: --scale: must be in [0.001, 1000], got 1e+300");
   expect_cli(
