@@ -136,7 +136,7 @@ int cmd_run(const Arguments& argv) {
   }
   if (!result.passed) {
     std::fprintf(stderr, "flatflight run: error: criterion failed: %s\n", result.failure.c_str());
-    return 3;
+    return kExitCriterionFailed;
   }
   std::printf("pass: every criterion met\n");
   return report;

@@ -15,8 +15,8 @@ fi
 rm -rf "$work"
 mkdir -p "$work"
 check() { node "$src/tests/report/browser_check.mjs" --modules "$modules" --shots "$work/shots" "$@"; }
-# fly exits 3 when the trajectory is beyond the vehicle's limits; the report is written anyway.
-fly() { "$cli" fly "$@" >/dev/null || [ $? -eq 3 ]; }
+# fly exits 3 (beyond the vehicle's limits) or 4 (a flight criterion failed) with its report written.
+fly() { local rc=0; "$cli" fly "$@" >/dev/null || rc=$?; [ $rc -eq 0 ] || [ $rc -eq 3 ] || [ $rc -eq 4 ]; }
 case "$case_name" in
   fly)
     reports=()

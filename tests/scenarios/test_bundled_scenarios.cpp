@@ -1,7 +1,7 @@
 // Every bundled scenario run end to end through the binary (`flatflight run`): exit 0, every
 // criterion passed in summary.json, and the summary's figures recomputed independently from
 // the written logs (RMS and maximum position error from the position and reference columns,
-// maximum tilt from the quaternion). Each broken variant (scenarios/broken/) exits 3 and
+// maximum tilt from the quaternion). Each broken variant (scenarios/broken/) exits 4 and
 // names the failed criterion.
 #include <gtest/gtest.h>
 
@@ -183,7 +183,7 @@ TEST(BundledScenarios, BrokenVariantsFailWithAReason) {
         "broken/pico-beyond-thrust.yaml"}) {
     SCOPED_TRACE(file);
     std::string output;
-    const json s = run_scenario(file, 3, &output);
+    const json s = run_scenario(file, 4, &output);
     EXPECT_FALSE(s["passed"].get<bool>());
     EXPECT_NE(output.find("criterion failed: "), std::string::npos) << output;
     EXPECT_TRUE(s.contains("failure"));
