@@ -116,7 +116,7 @@ int cmd_run(const Arguments& argv) {
       std::printf("\n");
     }
   }
-  for (const sim::CriterionResult& c : result.criteria) {
+  for (const sim::CriterionOutcome& c : result.criteria) {
     std::string value = "not measured";
     if (c.defined) {
       const bool ratio = c.criterion.ratio_to >= 0;

@@ -92,7 +92,7 @@ std::string run_log_name(const std::string& vehicle) {
 
 std::string run_summary_json(const sim::Scenario& sc, const sim::ScenarioResult& r) {
   json criteria = json::array();
-  for (const sim::CriterionResult& c : r.criteria) {
+  for (const sim::CriterionOutcome& c : r.criteria) {
     const sim::Criterion& k = c.criterion;
     json j = {{"name", c.name},
               {"vehicle", sc.vehicles[static_cast<std::size_t>(k.vehicle)].name},

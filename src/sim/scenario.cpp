@@ -625,7 +625,7 @@ ScenarioResult run_scenario(const Scenario& sc, const ScenarioRunOptions& option
   result.passed = !result.simulation.diverged;
   if (result.simulation.diverged) result.failure = result.simulation.message;
   for (const Criterion& c : sc.criteria) {
-    CriterionResult r;
+    CriterionOutcome r;
     r.criterion = c;
     const VehicleOutcome& v = result.vehicles[static_cast<std::size_t>(c.vehicle)];
     bool defined = true;

@@ -202,7 +202,9 @@ struct VehicleOutcome {
   std::optional<planning::Plan> plan;
 };
 
-struct CriterionResult {
+// A scenario criterion (Criterion: any metric, bounds from the file) as measured; a flight's
+// fixed criteria (sim::FlightCriteria) are sim::CriterionResult, flight.hpp.
+struct CriterionOutcome {
   Criterion criterion;
   std::string name;
   double value = 0.0;   // measured (a ratio when ratio_to >= 0)
@@ -214,7 +216,7 @@ struct CriterionResult {
 struct ScenarioResult {
   Result simulation;  // logs: diagnostics phase, x_ref.. (docs/scenarios.md)
   std::vector<VehicleOutcome> vehicles;
-  std::vector<CriterionResult> criteria;
+  std::vector<CriterionOutcome> criteria;
   bool passed = false;  // every criterion passed and nothing diverged
   std::string failure;  // the first failure, one line
 };
