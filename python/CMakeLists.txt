@@ -15,7 +15,9 @@ set(FLATFLIGHT_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/flatflight CACHE 
     "Where the package is assembled (the extension and the pure-Python files)")
 
 file(GLOB FLATFLIGHT_PYTHON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-pybind11_add_module(flatflight_python ${FLATFLIGHT_PYTHON_SOURCES})
+# NO_EXTRAS: no link-time optimisation (the hot loops are in the library, built without it;
+# LTO of the bindings only slows the link and brings GCC 12 false positives).
+pybind11_add_module(flatflight_python NO_EXTRAS ${FLATFLIGHT_PYTHON_SOURCES})
 set_target_properties(flatflight_python PROPERTIES OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${FLATFLIGHT_PYTHON_PACKAGE_DIR})
 target_compile_definitions(flatflight_python PRIVATE FLATFLIGHT_VERSION="${PROJECT_VERSION}")

@@ -30,6 +30,15 @@ int order_argument(const py::handle& order, const std::string& field) {
   throw InputError(field, "expected acc, jerk, snap or 2, 3, 4");
 }
 
+Eigen::MatrixXd columns_of_rows(const py::handle& rows, const std::string& field) {
+  // One waypoint per row here, one per column in the library.
+  const Array w = checked_array(rows, {-1, -1}, field);
+  Eigen::MatrixXd points(w.shape(1), w.shape(0));
+  for (py::ssize_t j = 0; j < w.shape(0); ++j)
+    for (py::ssize_t d = 0; d < w.shape(1); ++d) points(d, j) = w.data()[j * w.shape(1) + d];
+  return points;
+}
+
 namespace {
 
 PiecewisePolynomial make_trajectory(const py::object& durations, const py::object& coefficients) {
@@ -89,15 +98,6 @@ std::string repr_trajectory(const PiecewisePolynomial& t) {
   return "<flatflight.Trajectory " + std::to_string(t.dimension()) + "-D, degree " +
          std::to_string(t.degree()) + ", " + std::to_string(t.piece_count()) + " pieces, " +
          repr_number(t.total_duration()) + " s>";
-}
-
-Eigen::MatrixXd columns_of_rows(const py::object& waypoints, const std::string& field) {
-  // One waypoint per row here, one per column in the library.
-  const Array w = checked_array(waypoints, {-1, -1}, field);
-  Eigen::MatrixXd points(w.shape(1), w.shape(0));
-  for (py::ssize_t j = 0; j < w.shape(0); ++j)
-    for (py::ssize_t d = 0; d < w.shape(1); ++d) points(d, j) = w.data()[j * w.shape(1) + d];
-  return points;
 }
 
 MinimumDerivativeProblem make_problem(const py::object& order, const py::object& waypoints,

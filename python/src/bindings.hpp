@@ -86,6 +86,9 @@ void check_command(const model::Vehicle& vehicle, const model::Command& command,
 // A derivative order given as 2, 3, 4 or "acc", "jerk", "snap"; InputError(field) otherwise.
 int order_argument(const py::handle& order, const std::string& field);
 
+// Points given one per row (n, dimension) as the library's one per column.
+Eigen::MatrixXd columns_of_rows(const py::handle& rows, const std::string& field);
+
 // ---- to Python ---------------------------------------------------------------------------
 
 Array new_array(std::initializer_list<py::ssize_t> shape);
@@ -173,5 +176,45 @@ class Columns {
   bool single_;
   std::vector<std::pair<std::string, py::array>> columns_;
 };
+
+}  // namespace flatflight::python
+
+#include <memory>
+#include <optional>
+
+#include "flatflight/control/controller.hpp"
+#include "flatflight/control/sequencer.hpp"
+
+namespace flatflight::python {
+
+// A controller as Python holds it: the library's AnyController (what the simulator, the
+// sequencer and Monte Carlo take) and the vehicle it was built for (whose flatness map turns a
+// Trajectory into references). Each controller class is a subclass with its typed object.
+struct ControllerHandle {
+  ControllerHandle(control::AnyController c, model::Vehicle v, std::string kind)
+      : controller(std::move(c)), vehicle(std::move(v)), name(std::move(kind)) {}
+  virtual ~ControllerHandle() = default;
+  control::AnyController controller;
+  model::Vehicle vehicle;
+  std::string name;
+};
+
+// A Python object kept alive by C++ (a callable in a std::function that the library may copy
+// on any thread): copies share it; the last one releases it under the GIL.
+struct PyObjectRef {
+  explicit PyObjectRef(py::object o)
+      : object(new py::object(std::move(o)), [](py::object* p) {
+          py::gil_scoped_acquire gil;
+          delete p;
+        }) {}
+  std::shared_ptr<py::object> object;
+};
+
+// What a vehicle (or a sequencer phase) tracks, from Python: None (empty), a Reference (held),
+// a Trajectory (its flatness reference for `vehicle`, control::reference_at) or a callable
+// t -> Reference (called under the GIL; t is phase-local in a sequencer phase).
+control::ReferenceFunction reference_function(const py::object& reference,
+                                              const model::Vehicle& vehicle,
+                                              const std::string& field);
 
 }  // namespace flatflight::python
