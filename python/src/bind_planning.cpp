@@ -10,6 +10,8 @@
 #include "bindings.hpp"
 #include "flatflight/error.hpp"
 #include "flatflight/io/waypoints.hpp"
+#include "flatflight/planning/example_worlds.hpp"
+#include "flatflight/planning/planner.hpp"
 #include "flatflight/planning/waypoint_problem.hpp"
 #include "flatflight/trajectory/derivative_order.hpp"
 
@@ -182,9 +184,302 @@ py::object fixed_derivatives(const io::WaypointFile& f, int r) {
   return out;
 }
 
+// ---- the obstacle planner ----------------------------------------------------------------
+
+planning::Obstacle obstacle_of(const py::handle& o, const std::string& field) {
+  if (py::isinstance<planning::AlignedBox>(o)) return o.cast<planning::AlignedBox>();
+  if (py::isinstance<planning::Polytope>(o)) return o.cast<planning::Polytope>();
+  throw InputError(field, "must be an AlignedBox or a Polytope");
+}
+
+py::list obstacles_list(const planning::World& w) {
+  py::list out;
+  for (const auto& o : w.obstacles) {
+    std::visit([&out](const auto& shape) { out.append(py::cast(shape)); }, o);
+  }
+  return out;
+}
+
+planning::World make_world(const planning::AlignedBox& bounds, const py::object& obstacles) {
+  planning::World w{bounds, {}};
+  if (!obstacles.is_none()) {
+    std::size_t k = 0;
+    for (const py::handle o : obstacles) {
+      w.obstacles.push_back(obstacle_of(o, "obstacles[" + std::to_string(k++) + "]"));
+    }
+  }
+  planning::validate(w);
+  return w;
+}
+
+planning::Polytope make_polytope(const py::object& normals, const py::object& offsets) {
+  const Rows n = checked_rows(normals, 3, -1, "normals");
+  const std::vector<double> b = double_list(offsets, "offsets");
+  if (static_cast<py::ssize_t>(b.size()) != n.count) {
+    throw InputError("offsets", "must have one offset per normal (" + std::to_string(n.count) +
+                                    "), got " + std::to_string(b.size()));
+  }
+  planning::Polytope p;
+  for (py::ssize_t k = 0; k < n.count; ++k) {
+    const double* r = n.row(k);
+    p.faces.push_back({Eigen::Vector3d(r[0], r[1], r[2]), b[static_cast<std::size_t>(k)]});
+  }
+  return p;
+}
+
+// {index: value} or None; index in [0, count).
+template <class F>
+void per_waypoint(const py::object& values, std::size_t count, const std::string& field, F set) {
+  if (values.is_none()) return;
+  if (!py::isinstance<py::dict>(values)) throw InputError(field, "must be a dict {waypoint index: value}");
+  for (const auto& [key, value] : values.cast<py::dict>()) {
+    const long j = py::cast<long>(key);
+    if (j < 0 || static_cast<std::size_t>(j) >= count) {
+      throw InputError(field, "waypoint index " + std::to_string(j) + " out of range (" +
+                                  std::to_string(count) + " waypoints)");
+    }
+    set(static_cast<std::size_t>(j), value, field + "[" + std::to_string(j) + "]");
+  }
+}
+
+planning::PlanningProblem make_planning_problem(const planning::World& world,
+                                                const py::object& waypoints,
+                                                const std::optional<planning::Window>& window,
+                                                const std::optional<double>& clearance,
+                                                const py::object& velocity,
+                                                const py::object& thrust_direction,
+                                                const py::object& thrust) {
+  const Rows p = checked_rows(waypoints, 3, -1, "waypoints");
+  planning::PlanningProblem problem{world, {}, window, clearance};
+  for (py::ssize_t k = 0; k < p.count; ++k) {
+    planning::PlanningWaypoint w;
+    w.position = Eigen::Vector3d(p.row(k)[0], p.row(k)[1], p.row(k)[2]);
+    problem.waypoints.push_back(w);
+  }
+  auto& ws = problem.waypoints;
+  per_waypoint(velocity, ws.size(), "velocity",
+               [&ws](std::size_t j, const py::handle& v, const std::string& f) { ws[j].velocity = vector3(v, f); });
+  per_waypoint(thrust_direction, ws.size(), "thrust_direction",
+               [&ws](std::size_t j, const py::handle& v, const std::string& f) {
+                 ws[j].thrust_direction = vector3(v, f);
+               });
+  per_waypoint(thrust, ws.size(), "thrust",
+               [&ws](std::size_t j, const py::handle& v, const std::string& f) { ws[j].thrust = finite_number(v, f); });
+  if (clearance) finite_number(py::float_(*clearance), "clearance");
+  return problem;
+}
+
+py::dict clearance_dict(const planning::ClearanceBound& c) {
+  py::dict d;
+  d["lower"] = c.lower;
+  d["upper"] = c.upper;
+  d["time"] = c.time;
+  d["obstacle"] = c.obstacle;
+  return d;
+}
+
+py::dict passage_dict(const planning::WindowPassage& w) {
+  py::dict d;
+  d["speed"] = w.speed;
+  d["roll"] = w.roll;
+  d["tilt"] = w.tilt;
+  d["yaw"] = w.yaw;
+  d["thrust"] = w.thrust;
+  d["thrust_direction"] = vector_array(w.thrust_direction);
+  d["acceleration"] = vector_array(w.acceleration);
+  d["attitude"] = matrix_array(w.attitude);
+  d["crossing"] = vector_array(w.crossing);
+  d["entry_time"] = w.entry_time;
+  d["exit_time"] = w.exit_time;
+  d["short_clearance"] = w.short_clearance;
+  d["long_clearance"] = w.long_clearance;
+  d["predicted_clearance"] = w.predicted_clearance;
+  return d;
+}
+
+py::dict statistics_dict(const planning::PlanStatistics& s) {
+  py::dict d;
+  d["rounds"] = s.rounds;
+  d["pieces"] = s.pieces;
+  d["stretches"] = s.stretches;
+  d["window_attempts"] = s.window_attempts;
+  d["window_rejections"] = s.window_rejections;
+  d["seconds_path"] = s.seconds_path;
+  d["seconds_trajectory"] = s.seconds_trajectory;
+  d["seconds_feasibility"] = s.seconds_feasibility;
+  d["seconds_clearance"] = s.seconds_clearance;
+  d["seconds_total"] = s.seconds_total;
+  return d;
+}
+
+void bind_obstacle_planner(py::module_& m) {
+  py::class_<planning::AlignedBox> box(m, "AlignedBox", "An axis-aligned box, world frame, m");
+  box.def(py::init([](const py::object& lo, const py::object& hi) {
+            return planning::AlignedBox{vector3(lo, "min"), vector3(hi, "max")};
+          }),
+          py::arg("min"), py::arg("max"));
+  array_member(box, "min", &planning::AlignedBox::min, "corner, m");
+  array_member(box, "max", &planning::AlignedBox::max, "opposite corner, m");
+  box.def("__repr__", [](const planning::AlignedBox& b) {
+    return "<flatflight.AlignedBox " + repr_vector(b.min) + " .. " + repr_vector(b.max) + ">";
+  });
+
+  py::class_<planning::Polytope>(m, "Polytope",
+                                 "{x : normals[i] . x <= offsets[i]} (normals need not be unit)")
+      .def(py::init(&make_polytope), py::arg("normals"), py::arg("offsets"))
+      .def_property_readonly("normals",
+                             [](const planning::Polytope& p) {
+                               Array out = new_array({static_cast<py::ssize_t>(p.faces.size()), 3});
+                               for (std::size_t k = 0; k < p.faces.size(); ++k)
+                                 for (int d = 0; d < 3; ++d)
+                                   out.mutable_data()[3 * k + static_cast<std::size_t>(d)] = p.faces[k].normal[d];
+                               return out;
+                             })
+      .def_property_readonly("offsets",
+                             [](const planning::Polytope& p) {
+                               std::vector<double> b;
+                               for (const auto& f : p.faces) b.push_back(f.offset);
+                               return to_array(b);
+                             })
+      .def("__repr__", [](const planning::Polytope& p) {
+        return "<flatflight.Polytope " + std::to_string(p.faces.size()) + " faces>";
+      });
+
+  py::class_<planning::World>(m, "World", "Bounds and convex obstacles (AlignedBox, Polytope)")
+      .def(py::init(&make_world), py::arg("bounds"), py::arg("obstacles") = py::none(),
+           "Validated: ValueError names bounds or obstacles[i]")
+      .def_readonly("bounds", &planning::World::bounds)
+      .def_property_readonly("obstacles", &obstacles_list)
+      .def("__repr__", [](const planning::World& w) {
+        return "<flatflight.World " + std::to_string(w.obstacles.size()) + " obstacles>";
+      });
+
+  py::class_<planning::Window> window(
+      m, "Window",
+      "A narrow rectangular window: centre (m), normal (direction of passage), long_axis (in "
+      "its plane), inner long_side and short_side (m), frame thickness and bar frame_width "
+      "(m), passed between waypoints[after_waypoint] and the next");
+  window.def(py::init([](const py::object& centre, const py::object& normal,
+                         const py::object& long_axis, double long_side, double short_side,
+                         double thickness, double frame_width, int after_waypoint) {
+               return planning::Window{vector3(centre, "window.centre"),
+                                       vector3(normal, "window.normal"),
+                                       vector3(long_axis, "window.long_axis"),
+                                       long_side, short_side, thickness, frame_width,
+                                       after_waypoint};
+             }),
+             py::arg("centre"), py::arg("normal"), py::arg("long_axis"), py::kw_only(),
+             py::arg("long_side"), py::arg("short_side"), py::arg("thickness") = 0.0,
+             py::arg("frame_width") = planning::Window{}.frame_width, py::arg("after_waypoint") = 0);
+  array_member(window, "centre", &planning::Window::centre, "m");
+  array_member(window, "normal", &planning::Window::normal, "direction of passage");
+  array_member(window, "long_axis", &planning::Window::long_axis, "long side's direction");
+  window.def_readwrite("long_side", &planning::Window::long_side)
+      .def_readwrite("short_side", &planning::Window::short_side)
+      .def_readwrite("thickness", &planning::Window::thickness)
+      .def_readwrite("frame_width", &planning::Window::frame_width)
+      .def_readwrite("after_waypoint", &planning::Window::after_waypoint)
+      .def("__repr__", [](const planning::Window& w) {
+        return "<flatflight.Window at " + repr_vector(w.centre) + ", " + repr_number(w.short_side) +
+               " x " + repr_number(w.long_side) + " m>";
+      });
+
+  py::class_<planning::PlanningProblem>(m, "PlanningProblem",
+                                        "A world, waypoints (n, 3) m, an optional window and the "
+                                        "clearance (m, default the vehicle's radius + 0.05)")
+      .def(py::init(&make_planning_problem), py::arg("world"), py::arg("waypoints"), py::kw_only(),
+           py::arg("window") = py::none(), py::arg("clearance") = py::none(),
+           py::arg("velocity") = py::none(), py::arg("thrust_direction") = py::none(),
+           py::arg("thrust") = py::none(),
+           "velocity, thrust_direction: {waypoint index: (3,)} fixed there (m/s; a direction); "
+           "thrust: {waypoint index: N} with a thrust_direction")
+      .def_readonly("world", &planning::PlanningProblem::world)
+      .def_readonly("window", &planning::PlanningProblem::window)
+      .def_readonly("clearance", &planning::PlanningProblem::clearance)
+      .def_property_readonly("waypoints",
+                             [](const planning::PlanningProblem& p) {
+                               Array out = new_array({static_cast<py::ssize_t>(p.waypoints.size()), 3});
+                               for (std::size_t j = 0; j < p.waypoints.size(); ++j)
+                                 for (int d = 0; d < 3; ++d)
+                                   out.mutable_data()[3 * j + static_cast<std::size_t>(d)] =
+                                       p.waypoints[j].position[d];
+                               return out;
+                             })
+      .def("__repr__", [](const planning::PlanningProblem& p) {
+        return "<flatflight.PlanningProblem " + std::to_string(p.waypoints.size()) + " waypoints, " +
+               std::to_string(p.world.obstacles.size()) + " obstacles" +
+               (p.window ? ", a window>" : ">");
+      });
+
+  m.def("slot_window_problem", &planning::slot_window_problem, py::arg("short_side"),
+        py::arg("long_side") = 0.8, py::arg("wall") = false,
+        "The narrow-window example: a slot rolled 45 degrees about +x at (2, 0, 1.5), flown "
+        "from (0, 0, 1) to (5, 0, 1)");
+
+  py::class_<planning::Plan>(m, "Plan", "A certified collision-free minimum-snap trajectory")
+      .def_readonly("trajectory", &planning::Plan::trajectory, "4 axes: x, y, z (m), yaw (rad)")
+      .def_property_readonly("waypoint_times",
+                             [](const planning::Plan& p) { return to_array(p.waypoint_times); },
+                             "s, when each waypoint is reached")
+      .def_readonly("window_time", &planning::Plan::window_time, "s, the window's plane crossed")
+      .def_readonly("clearance_required", &planning::Plan::clearance_required, "m")
+      .def_property_readonly("clearance",
+                             [](const planning::Plan& p) { return clearance_dict(p.clearance); },
+                             "The centre to the obstacles, certified: lower, upper (m), time (s), "
+                             "obstacle")
+      .def_property_readonly("window_clearance",
+                             [](const planning::Plan& p) -> py::object {
+                               if (!p.window) return py::none();
+                               return clearance_dict(p.window_clearance);
+                             },
+                             "The box to the window's frame, or None")
+      .def_property_readonly("window",
+                             [](const planning::Plan& p) -> py::object {
+                               if (!p.window) return py::none();
+                               return passage_dict(*p.window);
+                             },
+                             "The passage (speed m/s, roll, tilt, yaw rad, thrust N, attitude "
+                             "R_WB, ...) or None")
+      .def_readonly("radius", &planning::Plan::radius, "the planning sphere, m")
+      .def_readonly("feasible", &planning::Plan::feasible)
+      .def_readonly("feasibility", &planning::Plan::feasibility)
+      .def_property_readonly("statistics",
+                             [](const planning::Plan& p) { return statistics_dict(p.statistics); })
+      .def("__repr__", [](const planning::Plan& p) {
+        return "<flatflight.Plan " + std::to_string(p.trajectory.piece_count()) + " pieces, " +
+               repr_number(p.trajectory.total_duration()) + " s, clearance >= " +
+               repr_number(p.clearance.lower) + " m" + (p.feasible ? "" : ", infeasible") + ">";
+      });
+
+  m.def(
+      "plan_in_world",
+      [](const planning::PlanningProblem& problem, const model::Vehicle& vehicle, double max_speed,
+         double max_acceleration, bool check_feasibility, double yaw, int max_stretches) {
+        planning::PlannerOptions o;
+        o.trajectory.max_speed = finite_number(py::float_(max_speed), "max_speed");
+        o.trajectory.max_acceleration = finite_number(py::float_(max_acceleration), "max_acceleration");
+        o.check_feasibility = check_feasibility;
+        o.yaw = finite_number(py::float_(yaw), "yaw");
+        o.max_stretches = max_stretches;
+        py::gil_scoped_release release;
+        return planning::plan(problem, vehicle, o);
+      },
+      py::arg("problem"), py::arg("vehicle"), py::kw_only(),
+      py::arg("max_speed") = planning::SafeTrajectoryOptions{}.max_speed,
+      py::arg("max_acceleration") = planning::SafeTrajectoryOptions{}.max_acceleration,
+      py::arg("check_feasibility") = true, py::arg("yaw") = 0.0,
+      py::arg("max_stretches") = planning::PlannerOptions{}.max_stretches,
+      "The obstacle planner (planning::plan): A* path, safe flight corridors, minimum snap "
+      "split until certified inside them, the window's constant-attitude passage, "
+      "feasibility stretches. max_speed (m/s), max_acceleration (m/s^2): the time "
+      "allocation; yaw (rad) constant unless a window sets it. ValueError names the field "
+      "(waypoints[i], obstacles[k], window.short_side, clearance, ...).");
+}
+
 }  // namespace
 
 void bind_planning(py::module_& m) {
+  bind_obstacle_planner(m);
   py::class_<io::WaypointFile>(
       m, "WaypointFile",
       "Waypoints to plan through, as a waypoint file holds them (docs/formats.md): positions, "
