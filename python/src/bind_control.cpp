@@ -121,26 +121,28 @@ py::dict basin_margins_batch(const py::object& R, const py::object& R_des,
   for (std::size_t i = 0; i < 12; ++i) col[i] = c.add(number_names[i]);
   bool* tracking = c.add_bool("tracking_guaranteed");
   bool* attitude = c.add_bool("attitude_guaranteed");
-  py::gil_scoped_release release;
-  for (py::ssize_t k = 0; k < n; ++k) {
-    const control::BasinMargins b = control::basin_margins(
-        get_matrix(item(Rs.array, Rs.single, k, 9)), get_matrix(item(Rd.array, Rd.single, k, 9)),
-        Eigen::Vector3d(item(w.array, w.single, k, 3)), J, g);
-    const double v[12] = {b.psi,
-                          b.e_omega_squared,
-                          b.lambda_min,
-                          b.k_R,
-                          b.tracking_angle_margin,
-                          b.tracking_rate_bound,
-                          b.tracking_rate_margin,
-                          b.attitude_angle_margin,
-                          b.attitude_rate_bound,
-                          b.attitude_rate_margin,
-                          b.tracking_energy_margin,
-                          b.attitude_energy_margin};
-    for (std::size_t i = 0; i < 12; ++i) col[i][k] = v[i];
-    tracking[k] = b.tracking_guaranteed;
-    attitude[k] = b.attitude_guaranteed;
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t k = 0; k < n; ++k) {
+      const control::BasinMargins b = control::basin_margins(
+          get_matrix(item(Rs.array, Rs.single, k, 9)), get_matrix(item(Rd.array, Rd.single, k, 9)),
+          Eigen::Vector3d(item(w.array, w.single, k, 3)), J, g);
+      const double v[12] = {b.psi,
+                            b.e_omega_squared,
+                            b.lambda_min,
+                            b.k_R,
+                            b.tracking_angle_margin,
+                            b.tracking_rate_bound,
+                            b.tracking_rate_margin,
+                            b.attitude_angle_margin,
+                            b.attitude_rate_bound,
+                            b.attitude_rate_margin,
+                            b.tracking_energy_margin,
+                            b.attitude_energy_margin};
+      for (std::size_t i = 0; i < 12; ++i) col[i][k] = v[i];
+      tracking[k] = b.tracking_guaranteed;
+      attitude[k] = b.attitude_guaranteed;
+    }
   }
   return c.finish();
 }

@@ -521,22 +521,24 @@ py::dict planar_flat_output_batch(const model::PlanarParams& params, const py::d
   const char* names[5] = {"position", "velocity", "acceleration", "jerk", "snap"};
   std::array<double*, 5> col{};
   for (std::size_t i = 0; i < 5; ++i) col[i] = c.add(names[i], {2});
-  py::gil_scoped_release release;
-  for (py::ssize_t k = 0; k < n; ++k) {
-    flatness::PlanarFlatState s;
-    s.state = {in[0][k], in[1][k], in[2][k], in[3][k], in[4][k], in[5][k]};
-    s.phi_ddot = in[6][k];
-    s.u1 = in[7][k];
-    s.u1_dot = in[8][k];
-    s.u1_ddot = in[9][k];
-    s.u2 = in[10][k];
-    const flatness::PlanarFlatOutput f =
-        flatness::planar_flat_output(s, params, time ? time[k] : 0.0);
-    t_out[k] = f.time;
-    const Eigen::Vector2d* parts[5] = {&f.position, &f.velocity, &f.acceleration, &f.jerk, &f.snap};
-    for (std::size_t i = 0; i < 5; ++i) {
-      col[i][2 * k] = (*parts[i])[0];
-      col[i][2 * k + 1] = (*parts[i])[1];
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t k = 0; k < n; ++k) {
+      flatness::PlanarFlatState s;
+      s.state = {in[0][k], in[1][k], in[2][k], in[3][k], in[4][k], in[5][k]};
+      s.phi_ddot = in[6][k];
+      s.u1 = in[7][k];
+      s.u1_dot = in[8][k];
+      s.u1_ddot = in[9][k];
+      s.u2 = in[10][k];
+      const flatness::PlanarFlatOutput f =
+          flatness::planar_flat_output(s, params, time ? time[k] : 0.0);
+      t_out[k] = f.time;
+      const Eigen::Vector2d* parts[5] = {&f.position, &f.velocity, &f.acceleration, &f.jerk, &f.snap};
+      for (std::size_t i = 0; i < 5; ++i) {
+        col[i][2 * k] = (*parts[i])[0];
+        col[i][2 * k + 1] = (*parts[i])[1];
+      }
     }
   }
   return c.finish();
@@ -741,8 +743,10 @@ void bind_flatness(py::module_& m) {
             const Times ts = checked_times(t, "t");
             Columns c(ts.size(), ts.single);
             FlatOutputColumns out(c);
-            py::gil_scoped_release release;
-            for (py::ssize_t k = 0; k < ts.size(); ++k) out.put(k, r.at(ts[k]));
+            {
+              py::gil_scoped_release release;
+              for (py::ssize_t k = 0; k < ts.size(); ++k) out.put(k, r.at(ts[k]));
+            }
             return c.finish();
           },
           py::arg("t"), "The flat outputs at times t, as flatflight.flat_outputs")

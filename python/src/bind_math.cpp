@@ -69,8 +69,10 @@ Array map_batch(const py::handle& value, std::initializer_list<py::ssize_t> in_i
   for (const py::ssize_t e : out_item) out_stride *= e;
   const double* in = b.array.data();
   double* o = out.mutable_data();
-  py::gil_scoped_release release;
-  for (py::ssize_t k = 0; k < b.count; ++k) f(in + k * b.stride, o + k * out_stride);
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t k = 0; k < b.count; ++k) f(in + k * b.stride, o + k * out_stride);
+  }
   return out;
 }
 
@@ -190,9 +192,11 @@ void bind_math(py::module_& m) {
         }
         Array out = new_array({count, 3, 3});
         double* o = out.mutable_data();
-        py::gil_scoped_release release;
-        std::mt19937_64 gen(seed);
-        for (long k = 0; k < count; ++k) put_matrix(math::random_rotation(gen), o + 9 * k);
+        {
+          py::gil_scoped_release release;
+          std::mt19937_64 gen(seed);
+          for (long k = 0; k < count; ++k) put_matrix(math::random_rotation(gen), o + 9 * k);
+        }
         return out;
       },
       py::arg("count"), py::arg("seed") = 1,

@@ -44,24 +44,26 @@ Array log_table(const sim::Log& log) {
   const py::ssize_t width = 18 + 2 * nr + nd;
   Array out = new_array({n, width});
   double* o = out.mutable_data();
-  py::gil_scoped_release release;
-  Eigen::Vector4d previous(1.0, 0.0, 0.0, 0.0);
-  for (py::ssize_t k = 0; k < n; ++k) {
-    const sim::LogSample& s = log.samples[static_cast<std::size_t>(k)];
-    Eigen::Vector4d q = math::quaternion_wxyz_from_rotation(s.state.R_WB);
-    if (k > 0 && q.dot(previous) < 0.0) q = -q;
-    previous = q;
-    double* row = o + k * width;
-    *row++ = s.t;
-    for (int i = 0; i < 3; ++i) *row++ = s.state.position[i];
-    for (int i = 0; i < 3; ++i) *row++ = s.state.velocity[i];
-    for (int i = 0; i < 4; ++i) *row++ = q[i];
-    for (int i = 0; i < 3; ++i) *row++ = s.state.omega_B[i];
-    for (int i = 0; i < 4; ++i) *row++ = s.wrench[i];
-    for (py::ssize_t i = 0; i < nr; ++i) *row++ = s.state.rotor_speeds[i];
-    for (py::ssize_t i = 0; i < nr; ++i) *row++ = s.rotor_setpoints[i];
-    for (py::ssize_t i = 0; i < nd; ++i) {
-      *row++ = log.diagnostics[static_cast<std::size_t>(k * nd + i)];
+  {
+    py::gil_scoped_release release;
+    Eigen::Vector4d previous(1.0, 0.0, 0.0, 0.0);
+    for (py::ssize_t k = 0; k < n; ++k) {
+      const sim::LogSample& s = log.samples[static_cast<std::size_t>(k)];
+      Eigen::Vector4d q = math::quaternion_wxyz_from_rotation(s.state.R_WB);
+      if (k > 0 && q.dot(previous) < 0.0) q = -q;
+      previous = q;
+      double* row = o + k * width;
+      *row++ = s.t;
+      for (int i = 0; i < 3; ++i) *row++ = s.state.position[i];
+      for (int i = 0; i < 3; ++i) *row++ = s.state.velocity[i];
+      for (int i = 0; i < 4; ++i) *row++ = q[i];
+      for (int i = 0; i < 3; ++i) *row++ = s.state.omega_B[i];
+      for (int i = 0; i < 4; ++i) *row++ = s.wrench[i];
+      for (py::ssize_t i = 0; i < nr; ++i) *row++ = s.state.rotor_speeds[i];
+      for (py::ssize_t i = 0; i < nr; ++i) *row++ = s.rotor_setpoints[i];
+      for (py::ssize_t i = 0; i < nd; ++i) {
+        *row++ = log.diagnostics[static_cast<std::size_t>(k * nd + i)];
+      }
     }
   }
   return out;

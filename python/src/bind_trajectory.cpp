@@ -71,8 +71,10 @@ Array evaluate(const PiecewisePolynomial& t, const py::object& times, int deriva
   const py::ssize_t dim = t.dimension();
   Array out = ts.single ? new_array({dim}) : new_array({ts.size(), dim});
   double* o = out.mutable_data();
-  py::gil_scoped_release release;
-  for (py::ssize_t k = 0; k < ts.size(); ++k) t.evaluate(ts[k], derivative, o + k * dim);
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t k = 0; k < ts.size(); ++k) t.evaluate(ts[k], derivative, o + k * dim);
+  }
   return out;
 }
 
@@ -86,9 +88,11 @@ Array evaluate_derivatives(const PiecewisePolynomial& t, const py::object& times
   const py::ssize_t dim = t.dimension(), r = max_derivative + 1;
   Array out = ts.single ? new_array({r, dim}) : new_array({ts.size(), r, dim});
   double* o = out.mutable_data();
-  py::gil_scoped_release release;
-  for (py::ssize_t k = 0; k < ts.size(); ++k) {
-    t.evaluate_derivatives(ts[k], max_derivative, o + k * r * dim);
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t k = 0; k < ts.size(); ++k) {
+      t.evaluate_derivatives(ts[k], max_derivative, o + k * r * dim);
+    }
   }
   return out;
 }
