@@ -87,11 +87,11 @@ def simulate_open_loop(
     initial velocity (m/s, world) and body rate (rad/s, body): the log as a dict of numpy
     columns plus diverged and message. Kept from the first module."""
     state = _core.hover_state(vehicle, [0.0, 0.0, 0.0])
-    state.rotor_speeds = rotor_speeds
+    state.rotor_speeds = np.asarray(rotor_speeds, dtype=float)
     if initial_velocity is not None:
-        state.velocity = initial_velocity
+        state.velocity = np.asarray(initial_velocity, dtype=float)
     if initial_omega is not None:
-        state.omega_B = initial_omega
+        state.omega_B = np.asarray(initial_omega, dtype=float)
     agent = _core.Agent(
         vehicle,
         controller=_core.RotorSpeedHold(vehicle, np.asarray(rotor_speeds, dtype=float)),

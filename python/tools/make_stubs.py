@@ -1,0 +1,130 @@
+"""Writes python/flatflight/_core.pyi from the built extension: mypy's stubgen (Debian
+python3-mypy), then every signature stubgen 1.0 leaves as (*args, **kwargs) (keyword-only
+arguments, which it does not parse) taken from pybind11's own docstring signature.
+
+    PYTHONPATH=build-release/python /usr/bin/python3 python/tools/make_stubs.py [OUT.pyi]
+
+python/tests/test_stubs.py regenerates it and compares, and runs mypy.stubtest, so the stubs
+cannot drift from the extension.
+"""
+import importlib
+import pathlib
+import re
+import sys
+import tempfile
+
+from mypy import stubgen
+
+MODULE = "flatflight._core"
+
+
+def split_top_level(text):
+    """Splits an argument list at the commas outside brackets and quotes."""
+    parts, depth, quote, start = [], 0, None, 0
+    for i, ch in enumerate(text):
+        if quote:
+            if ch == quote:
+                quote = None
+        elif ch in "'\"":
+            quote = ch
+        elif ch in "([{<":
+            depth += 1
+        elif ch in ")]}>":
+            depth -= 1
+        elif ch == "," and depth == 0:
+            parts.append(text[start:i].strip())
+            start = i + 1
+    tail = text[start:].strip()
+    if tail:
+        parts.append(tail)
+    return parts
+
+
+def clean_type(t):
+    t = t.replace(MODULE + ".", "")
+    t = re.sub(r"numpy\.ndarray\[[^\]]*\]", "numpy.ndarray", t)
+    return "Any" if t == "object" else t
+
+
+def signature_from_doc(name, doc, method):
+    """`def name(...) -> T: ...` from pybind11's first docstring line, or None."""
+    if not doc:
+        return None
+    first = doc.strip().splitlines()[0]
+    m = re.match(re.escape(name) + r"\((.*)\) -> (.+)$", first)
+    if not m:
+        return None
+    args = []
+    for i, part in enumerate(split_top_level(m.group(1))):
+        if part in ("*", "/") or part.startswith("*"):
+            args.append(part)
+            continue
+        if method and i == 0 and part.startswith("self"):
+            args.append("self")
+            continue
+        arg, _, default = part.partition(" = ")
+        pname, _, ptype = arg.partition(": ")
+        text = f"{pname}: {clean_type(ptype)}" if ptype else pname
+        args.append(text + (" = ..." if default else ""))
+    return f"def {name}({', '.join(args)}) -> {clean_type(m.group(2).strip())}: ..."
+
+
+def is_type(text):
+    """A name, dotted, optionally subscripted: not a sentence, a number or True."""
+    if text in ("True", "False") or not re.match(r"[A-Za-z_][\w.]*(\[.*\])?$", text):
+        return False
+    try:
+        compile(text, "<type>", "eval")
+    except SyntaxError:
+        return False
+    return True
+
+
+def generate():
+    with tempfile.TemporaryDirectory() as out:
+        stubgen.main(["-m", MODULE, "-o", out, "--quiet"])
+        text = (pathlib.Path(out) / "flatflight" / "_core.pyi").read_text()
+    module = importlib.import_module(MODULE)
+    lines, owner = [], None
+    for line in text.splitlines():
+        m = re.match(r"^class (\w+)", line)
+        if m:
+            owner = getattr(module, m.group(1), None)
+        elif line and not line.startswith(" "):
+            owner = None
+        m = re.match(r"^(\s*)def (\w+)\((?:self, )?\*args, \*\*kwargs\) -> (?:Any|None): \.\.\.$", line)
+        if m:
+            indent, name = m.groups()
+            target = getattr(owner if indent else module, name, None)
+            better = signature_from_doc(name, getattr(target, "__doc__", None), bool(indent))
+            if better:
+                line = indent + better
+            if better and indent and isinstance(vars(owner).get(name), staticmethod):
+                lines.append(indent + "@staticmethod")
+        # stubgen reads a property's type from its docstring's "word: ..." prefix, so a
+        # sentence with a colon (or a default value) becomes a "type": those are Any.
+        m = re.match(r"^(\s*def \w+\(self\) -> )(.*)(: \.\.\.)$", line)
+        if m and not is_type(m.group(2)):
+            line = m.group(1) + "Any" + m.group(3)
+        m = re.match(r"^(\s+\w+: )(.*)$", line)
+        if m and not line.lstrip().startswith("def ") and not is_type(m.group(2).split(" = ")[0]):
+            line = m.group(1) + "Any"
+        line = re.sub(r"def __(eq|ne)__\(self, other: \w+\)", r"def __\1__(self, other: object)", line)
+        line = line.replace("__hash__: ClassVar[None] = ...",
+                            "__hash__: ClassVar[None] = ...  # type: ignore[assignment]")
+        line = re.sub(r"numpy\.ndarray\[numpy\.\w+\]", "numpy.ndarray", line)
+        line = re.sub(r"numpy\.ndarray(?!\[)", "numpy.ndarray[Any, Any]", line)
+        # pybind11's classes have their own metaclass (stubtest checks that the stub says so).
+        line = re.sub(r"^class (\w+):$", r"class \1(metaclass=_pybind11_type):", line)
+        if line.startswith("import numpy"):
+            lines += ["__version__: str", "", "class _pybind11_type(type): ...", ""]
+        lines.append(line)
+    header = ("# Generated by python/tools/make_stubs.py from the built extension; do not edit.\n")
+    return header + "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":
+    target = pathlib.Path(sys.argv[1]) if len(sys.argv) > 1 else (
+        pathlib.Path(__file__).resolve().parents[1] / "flatflight" / "_core.pyi")
+    target.write_text(generate())
+    print(f"wrote {target}")
