@@ -5,7 +5,7 @@
 //     -> planning::PlannedTrajectory (a trajectory::PiecewisePolynomial and its cost)
 //   sim::fly(vehicle, trajectory, sim::FlightSettings)
 //     -> sim::FlightResult: flatness::FeasibilityReport, the simulation log, FlightMetrics
-//   io::write_flight(dir, result)  -> trajectory.json, log.csv, summary.json (atomically)
+//   io::write_flight(dir, result)  -> trajectory.json, log.csv, summary.json (one set)
 //
 // README.md shows it in a dozen lines (examples/cpp/main_job.cpp); docs/architecture.md
 // maps the modules.
@@ -28,8 +28,11 @@
 #include "flatflight/flatness/time_scaling.hpp"
 #include "flatflight/io/atomic_file.hpp"
 #include "flatflight/io/crazyflie_csv.hpp"
+#include "flatflight/io/csv_table.hpp"
 #include "flatflight/io/flight_files.hpp"
+#include "flatflight/io/json_output.hpp"
 #include "flatflight/io/log_csv.hpp"
+#include "flatflight/io/output_set.hpp"
 #include "flatflight/io/report.hpp"
 #include "flatflight/io/samples_csv.hpp"
 #include "flatflight/io/trajectory_files.hpp"

@@ -24,7 +24,6 @@
 #include <string_view>
 #include <vector>
 
-
 namespace flatflight::io {
 
 // A fixed derivative at a waypoint: per axis a value, or nullopt to leave that axis free.
