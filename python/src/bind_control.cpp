@@ -198,26 +198,27 @@ void bind_control(py::module_& m) {
   py::class_<control::GeometricGains> gains(m, "GeometricGains",
                                             "Diagonal gains of the geometric controller");
   gains
-      .def(py::init([](const py::object& position, const py::object& velocity,
-                       const py::object& attitude, const py::object& rate,
-                       control::AttitudeGainScaling scaling) {
-             control::GeometricGains g;
-             if (!position.is_none()) g.position = vector3(position, "position");
-             if (!velocity.is_none()) g.velocity = vector3(velocity, "velocity");
-             if (!attitude.is_none()) g.attitude = vector3(attitude, "attitude");
-             if (!rate.is_none()) g.rate = vector3(rate, "rate");
-             g.scaling = scaling;
-             return g;
-           }),
-           py::kw_only(), py::arg("position") = py::none(), py::arg("velocity") = py::none(),
-           py::arg("attitude") = py::none(), py::arg("rate") = py::none(),
-           py::arg("scaling") = control::AttitudeGainScaling::kInertiaScaled,
-           "Defaults: K_p 16, K_v 5.6 (1/s^2, 1/s), K_R (400, 400, 150), K_w (40, 40, 25), J-scaled")
+      .def(
+          py::init([](const py::object& position, const py::object& velocity,
+                      const py::object& attitude, const py::object& rate,
+                      control::AttitudeGainScaling scaling) {
+            control::GeometricGains g;
+            if (!position.is_none()) g.position = vector3(position, "position");
+            if (!velocity.is_none()) g.velocity = vector3(velocity, "velocity");
+            if (!attitude.is_none()) g.attitude = vector3(attitude, "attitude");
+            if (!rate.is_none()) g.rate = vector3(rate, "rate");
+            g.scaling = scaling;
+            return g;
+          }),
+          py::kw_only(), py::arg("position") = py::none(), py::arg("velocity") = py::none(),
+          py::arg("attitude") = py::none(), py::arg("rate") = py::none(),
+          py::arg("scaling") = control::AttitudeGainScaling::kInertiaScaled,
+          "Defaults: K_p 16, K_v 5.6 (1/s^2, 1/s), K_R (400, 400, 150), K_w (40, 40, 25), J-scaled")
       .def_readwrite("scaling", &control::GeometricGains::scaling)
       .def("__repr__", [](const control::GeometricGains& g) {
-        return "GeometricGains(position=" + repr_vector(g.position) + ", velocity=" +
-               repr_vector(g.velocity) + ", attitude=" + repr_vector(g.attitude) + ", rate=" +
-               repr_vector(g.rate) + ")";
+        return "GeometricGains(position=" + repr_vector(g.position) +
+               ", velocity=" + repr_vector(g.velocity) + ", attitude=" + repr_vector(g.attitude) +
+               ", rate=" + repr_vector(g.rate) + ")";
       });
   array_member(gains, "position", &control::GeometricGains::position, "K_p, 1/s^2");
   array_member(gains, "velocity", &control::GeometricGains::velocity, "K_v, 1/s");
@@ -252,8 +253,8 @@ void bind_control(py::module_& m) {
                ", attitude_priority=" + (o.attitude_priority ? "True" : "False") + ")";
       });
 
-  py::class_<control::HoverGains> hover_gains(m, "HoverGains",
-                                              "Gains of the linearised hover controller (J-scaled)");
+  py::class_<control::HoverGains> hover_gains(
+      m, "HoverGains", "Gains of the linearised hover controller (J-scaled)");
   hover_gains
       .def(py::init([](const py::object& position, const py::object& velocity,
                        const py::object& angle, const py::object& rate, bool attitude_priority) {
@@ -270,9 +271,9 @@ void bind_control(py::module_& m) {
            py::arg("attitude_priority") = false)
       .def_readwrite("attitude_priority", &control::HoverGains::attitude_priority)
       .def("__repr__", [](const control::HoverGains& g) {
-        return "HoverGains(position=" + repr_vector(g.position) + ", velocity=" +
-               repr_vector(g.velocity) + ", angle=" + repr_vector(g.angle) + ", rate=" +
-               repr_vector(g.rate) + ")";
+        return "HoverGains(position=" + repr_vector(g.position) +
+               ", velocity=" + repr_vector(g.velocity) + ", angle=" + repr_vector(g.angle) +
+               ", rate=" + repr_vector(g.rate) + ")";
       });
   array_member(hover_gains, "position", &control::HoverGains::position, "K_p, 1/s^2");
   array_member(hover_gains, "velocity", &control::HoverGains::velocity, "K_v, 1/s");
@@ -300,8 +301,8 @@ void bind_control(py::module_& m) {
       .def_readwrite("thrust", &Reference::thrust, "N, held by the attitude controller")
       .def_readwrite("has_rotor_rates", &Reference::has_rotor_rates)
       .def("__repr__", [](const Reference& r) {
-        return "Reference(position=" + repr_vector(r.flat.position) + ", yaw=" +
-               repr_number(r.flat.yaw) + (r.has_body_rates ? ", body rates" : "") +
+        return "Reference(position=" + repr_vector(r.flat.position) +
+               ", yaw=" + repr_number(r.flat.yaw) + (r.has_body_rates ? ", body rates" : "") +
                (r.has_attitude ? ", attitude" : "") + (r.has_rotor_rates ? ", rotor rates" : "") +
                ")";
       });
@@ -338,12 +339,20 @@ void bind_control(py::module_& m) {
   py::class_<control::GeometricOutput>(m, "GeometricOutput",
                                        "Everything one geometric-controller evaluation computes")
       .def_readonly("command", &control::GeometricOutput::command)
-      .def_property_readonly("force_des", [](const control::GeometricOutput& o) { return vector_array(o.force_des); }, "t, N")
-      .def_property_readonly("R_des", [](const control::GeometricOutput& o) { return matrix_array(o.R_des); })
-      .def_property_readonly("omega_des", [](const control::GeometricOutput& o) { return vector_array(o.omega_des); })
-      .def_property_readonly("omega_dot_des", [](const control::GeometricOutput& o) { return vector_array(o.omega_dot_des); })
-      .def_property_readonly("e_R", [](const control::GeometricOutput& o) { return vector_array(o.e_R); })
-      .def_property_readonly("e_omega", [](const control::GeometricOutput& o) { return vector_array(o.e_omega); })
+      .def_property_readonly(
+          "force_des", [](const control::GeometricOutput& o) { return vector_array(o.force_des); },
+          "t, N")
+      .def_property_readonly(
+          "R_des", [](const control::GeometricOutput& o) { return matrix_array(o.R_des); })
+      .def_property_readonly(
+          "omega_des", [](const control::GeometricOutput& o) { return vector_array(o.omega_des); })
+      .def_property_readonly(
+          "omega_dot_des",
+          [](const control::GeometricOutput& o) { return vector_array(o.omega_dot_des); })
+      .def_property_readonly("e_R",
+                             [](const control::GeometricOutput& o) { return vector_array(o.e_R); })
+      .def_property_readonly(
+          "e_omega", [](const control::GeometricOutput& o) { return vector_array(o.e_omega); })
       .def_readonly("free_fall", &control::GeometricOutput::free_fall)
       .def_readonly("heading_singular", &control::GeometricOutput::heading_singular);
 
@@ -415,7 +424,8 @@ void bind_control(py::module_& m) {
   m.def(
       "attitude_error",
       [](const py::object& R, const py::object& R_des, control::AttitudeErrorForm form) {
-        return vector_array(control::attitude_error(matrix3(R, "R"), matrix3(R_des, "R_des"), form));
+        return vector_array(
+            control::attitude_error(matrix3(R, "R"), matrix3(R_des, "R_des"), form));
       },
       py::arg("R"), py::arg("R_des"), py::arg("form") = control::AttitudeErrorForm::kVee);
   m.def(
@@ -436,8 +446,8 @@ void bind_control(py::module_& m) {
         const Rotations a = checked_rotations(R, "R");
         const Rotations b = checked_rotations(R_des, "R_des");
         if (!a.single && !b.single && a.count != b.count) {
-          throw InputError("R_des", "has " + std::to_string(b.count) + " samples, R " +
-                                        std::to_string(a.count));
+          throw InputError(
+              "R_des", "has " + std::to_string(b.count) + " samples, R " + std::to_string(a.count));
         }
         const py::ssize_t n = a.single ? b.count : a.count;
         Array out(n);
@@ -505,7 +515,8 @@ void bind_control(py::module_& m) {
            }),
            py::arg("name"), py::arg("controller"), py::arg("reference"),
            py::arg("until") = control::SwitchCondition{},
-           "reference: a Reference, a Trajectory (phase-local time) or a callable t_phase -> Reference")
+           "reference: a Reference, a Trajectory (phase-local time) or a callable t_phase -> "
+           "Reference")
       .def_readonly("name", &control::Phase::name);
 
   py::class_<control::Sequencer, std::shared_ptr<control::Sequencer>>(

@@ -77,7 +77,8 @@ void bind_errors(py::module_& m) {
 // For batch maps: the error of sample `index`.
 void raise_singularity(flatness::Singularity kind, double time, py::ssize_t index) {
   const flatness::SingularityError e(kind, time);
-  const std::string what = index < 0 ? e.what() : "sample " + std::to_string(index) + ": " + e.what();
+  const std::string what =
+      index < 0 ? e.what() : "sample " + std::to_string(index) + ": " + e.what();
   py::dict a;
   a["kind"] = kind_name(kind);
   a["time"] = time;

@@ -27,9 +27,8 @@ using flatness::Singularity;
 using trajectory::PiecewisePolynomial;
 
 constexpr std::array<const char*, 6> kVectorKeys = {"position", "velocity", "acceleration",
-                                                     "jerk",     "snap",     "crackle"};
-constexpr std::array<const char*, 4> kYawKeys = {"yaw", "yaw_rate", "yaw_acceleration",
-                                                 "yaw_jerk"};
+                                                    "jerk",     "snap",     "crackle"};
+constexpr std::array<const char*, 4> kYawKeys = {"yaw", "yaw_rate", "yaw_acceleration", "yaw_jerk"};
 
 Eigen::Vector3d FlatOutput::*const kVectorMembers[6] = {
     &FlatOutput::position, &FlatOutput::velocity, &FlatOutput::acceleration,
@@ -95,8 +94,8 @@ class SampleDict {
       n_ = n;
       single_ = single;
     } else if (n != n_ || single != single_) {
-      throw InputError(field, "has " + std::to_string(n) + " samples, other keys " +
-                                  std::to_string(n_));
+      throw InputError(field,
+                       "has " + std::to_string(n) + " samples, other keys " + std::to_string(n_));
     }
   }
   std::string name_;
@@ -119,8 +118,9 @@ class FlatSamples {
       // The sampler's own checks (dimension 3 or 4, not empty), before the loop.
       if (trajectory_->empty()) throw InputError("trajectory", "has no pieces");
       if (trajectory_->dimension() != 3 && trajectory_->dimension() != 4) {
-        throw InputError("trajectory", "must have 3 (x, y, z) or 4 (x, y, z, yaw) dimensions, has " +
-                                           std::to_string(trajectory_->dimension()));
+        throw InputError("trajectory",
+                         "must have 3 (x, y, z) or 4 (x, y, z, yaw) dimensions, has " +
+                             std::to_string(trajectory_->dimension()));
       }
       return;
     }
@@ -360,11 +360,26 @@ py::dict flat_inputs_batch(const model::Vehicle& vehicle, const py::object& flat
 
 // The keys flat_state returns that the inverse map does not read (a round trip passes
 // flat_state's whole dict back).
-const std::vector<std::string> kFlatStateOnlyKeys = {
-    "acceleration", "jerk", "snap", "crackle", "yaw", "yaw_rate", "yaw_acceleration", "yaw_jerk",
-    "euler_zxy", "quaternion_wxyz", "omega_dot_B", "omega_ddot_B", "thrust_jerk", "moment_rate_B",
-    "rotor_forces", "rotor_force_rates", "rotor_speeds", "rotor_speed_rates",
-    "negative_rotor_force", "singularity"};
+const std::vector<std::string> kFlatStateOnlyKeys = {"acceleration",
+                                                     "jerk",
+                                                     "snap",
+                                                     "crackle",
+                                                     "yaw",
+                                                     "yaw_rate",
+                                                     "yaw_acceleration",
+                                                     "yaw_jerk",
+                                                     "euler_zxy",
+                                                     "quaternion_wxyz",
+                                                     "omega_dot_B",
+                                                     "omega_ddot_B",
+                                                     "thrust_jerk",
+                                                     "moment_rate_B",
+                                                     "rotor_forces",
+                                                     "rotor_force_rates",
+                                                     "rotor_speeds",
+                                                     "rotor_speed_rates",
+                                                     "negative_rotor_force",
+                                                     "singularity"};
 
 py::dict flat_output_batch(const model::Vehicle& vehicle, const py::dict& state,
                            const std::string& on_singular, double heading_tolerance) {
@@ -383,8 +398,8 @@ py::dict flat_output_batch(const model::Vehicle& vehicle, const py::dict& state,
   if (!R_value) throw InputError("state.R_WB", "is required");
   const Array R_array = float_array(R_value, "state.R_WB");
   const bool R_single = R_array.ndim() == 2;
-  if (!((R_array.ndim() == 2 || R_array.ndim() == 3) &&
-        R_array.shape(R_array.ndim() - 1) == 3 && R_array.shape(R_array.ndim() - 2) == 3)) {
+  if (!((R_array.ndim() == 2 || R_array.ndim() == 3) && R_array.shape(R_array.ndim() - 1) == 3 &&
+        R_array.shape(R_array.ndim() - 2) == 3)) {
     throw InputError("state.R_WB",
                      "must have shape (3, 3) or (n, 3, 3), got " + shape_text(R_array));
   }
@@ -439,8 +454,8 @@ py::dict planar_flat_state_batch(const model::PlanarParams& params, const py::ob
   if (py::isinstance<PiecewisePolynomial>(flat)) {
     const auto& traj = flat.cast<const PiecewisePolynomial&>();
     if (traj.empty() || traj.dimension() != 2) {
-      throw InputError("trajectory", "must have 2 dimensions (y, z), has " +
-                                         std::to_string(traj.dimension()));
+      throw InputError("trajectory",
+                       "must have 2 dimensions (y, z), has " + std::to_string(traj.dimension()));
     }
     if (t.is_none()) throw InputError("t", "is required with a trajectory");
     const Times ts = checked_times(t, "t");
@@ -467,8 +482,8 @@ py::dict planar_flat_state_batch(const model::PlanarParams& params, const py::ob
                        {"position", "velocity", "acceleration", "jerk", "snap"}, 2, {"time"}, {});
     single = d.single();
     in.resize(static_cast<std::size_t>(d.size()));
-    const double* parts[5] = {d.vector("position"), d.vector("velocity"),
-                              d.vector("acceleration"), d.vector("jerk"), d.vector("snap")};
+    const double* parts[5] = {d.vector("position"), d.vector("velocity"), d.vector("acceleration"),
+                              d.vector("jerk"), d.vector("snap")};
     const double* time = d.number("time");
     for (py::ssize_t k = 0; k < d.size(); ++k) {
       flatness::PlanarFlatOutput& f = in[static_cast<std::size_t>(k)];
@@ -480,7 +495,7 @@ py::dict planar_flat_state_batch(const model::PlanarParams& params, const py::ob
   }
   const auto n = static_cast<py::ssize_t>(in.size());
   Columns c(n, single);
-  const char* names[11] = {"y",   "z",      "phi",     "y_dot", "z_dot", "phi_dot",
+  const char* names[11] = {"y",        "z",  "phi",    "y_dot",   "z_dot", "phi_dot",
                            "phi_ddot", "u1", "u1_dot", "u1_ddot", "u2"};
   std::array<double*, 11> col{};
   for (int i = 0; i < 11; ++i) col[static_cast<std::size_t>(i)] = c.add(names[i]);
@@ -493,9 +508,9 @@ py::dict planar_flat_state_batch(const model::PlanarParams& params, const py::ob
         flatness::PlanarFlatState s;
         const Singularity r = flatness::planar_flat_state(f, params, s);
         if (r != Singularity::kNone) return r;
-        const double v[11] = {s.state.y,     s.state.z,     s.state.phi, s.state.y_dot,
-                              s.state.z_dot, s.state.phi_dot, s.phi_ddot, s.u1,
-                              s.u1_dot,      s.u1_ddot,     s.u2};
+        const double v[11] = {s.state.y,     s.state.z,       s.state.phi, s.state.y_dot,
+                              s.state.z_dot, s.state.phi_dot, s.phi_ddot,  s.u1,
+                              s.u1_dot,      s.u1_ddot,       s.u2};
         for (std::size_t i = 0; i < 11; ++i) col[i][k] = v[i];
         return Singularity::kNone;
       },
@@ -534,7 +549,8 @@ py::dict planar_flat_output_batch(const model::PlanarParams& params, const py::d
       const flatness::PlanarFlatOutput f =
           flatness::planar_flat_output(s, params, time ? time[k] : 0.0);
       t_out[k] = f.time;
-      const Eigen::Vector2d* parts[5] = {&f.position, &f.velocity, &f.acceleration, &f.jerk, &f.snap};
+      const Eigen::Vector2d* parts[5] = {&f.position, &f.velocity, &f.acceleration, &f.jerk,
+                                         &f.snap};
       for (std::size_t i = 0; i < 5; ++i) {
         col[i][2 * k] = (*parts[i])[0];
         col[i][2 * k + 1] = (*parts[i])[1];
@@ -633,8 +649,9 @@ void bind_flatness(py::module_& m) {
       .def_readwrite("yaw_jerk", &FlatOutput::yaw_jerk, "rad/s^3")
       .def("__repr__", [](const FlatOutput& f) {
         return "FlatOutput(time=" + repr_number(f.time) + ", position=" + repr_vector(f.position) +
-               ", velocity=" + repr_vector(f.velocity) + ", acceleration=" +
-               repr_vector(f.acceleration) + ", yaw=" + repr_number(f.yaw) + ", ...)";
+               ", velocity=" + repr_vector(f.velocity) +
+               ", acceleration=" + repr_vector(f.acceleration) + ", yaw=" + repr_number(f.yaw) +
+               ", ...)";
       });
   const char* units[6] = {"m", "m/s", "m/s^2", "m/s^3", "m/s^4", "m/s^5"};
   for (std::size_t i = 0; i < 6; ++i) {
@@ -647,7 +664,8 @@ void bind_flatness(py::module_& m) {
         "The flat outputs at an array of times: dict of time (n,), position ... crackle (n, 3), "
         "yaw ... yaw_jerk (n,)");
   // The same as a method of Trajectory.
-  auto trajectory_class = py::reinterpret_borrow<py::class_<PiecewisePolynomial>>(m.attr("Trajectory"));
+  auto trajectory_class =
+      py::reinterpret_borrow<py::class_<PiecewisePolynomial>>(m.attr("Trajectory"));
   trajectory_class.def("flat_outputs", &flat_outputs_of, py::arg("t"),
                        "The flat outputs at times t (see flatflight.flat_outputs)");
 
@@ -693,7 +711,8 @@ void bind_flatness(py::module_& m) {
   py::class_<flatness::Violation>(m, "Violation", "Where a trajectory leaves a limit")
       .def_readonly("time", &flatness::Violation::time, "s")
       .def_property_readonly(
-          "limit", [](const flatness::Violation& v) { return std::string(flatness::to_string(v.limit)); },
+          "limit",
+          [](const flatness::Violation& v) { return std::string(flatness::to_string(v.limit)); },
           "rotor_force_max, rotor_force_min, body_rate, tilt, speed or singular")
       .def_readonly("rotor", &flatness::Violation::rotor, "0-based, -1 for other limits")
       .def_readonly("value", &flatness::Violation::value, "N, rad/s, rad or m/s")
@@ -702,7 +721,8 @@ void bind_flatness(py::module_& m) {
       .def_readonly("singularity", &flatness::Violation::singularity)
       .def("describe", &flatness::Violation::describe)
       .def("to_dict", &violation_dict)
-      .def("__repr__", [](const flatness::Violation& v) { return "<Violation " + v.describe() + ">"; });
+      .def("__repr__",
+           [](const flatness::Violation& v) { return "<Violation " + v.describe() + ">"; });
   py::class_<flatness::FeasibilityReport>(
       m, "FeasibilityReport",
       "Certified feasibility against rotor force, body-rate, tilt and speed limits (interval "
@@ -723,7 +743,8 @@ void bind_flatness(py::module_& m) {
       "check_feasibility",
       [](const model::Vehicle& vehicle, const PiecewisePolynomial& trajectory, double time_scale,
          double time_resolution, double tolerance, bool stop_at_first, long max_enclosures) {
-        const auto o = feasibility_options(time_resolution, tolerance, stop_at_first, max_enclosures);
+        const auto o =
+            feasibility_options(time_resolution, tolerance, stop_at_first, max_enclosures);
         py::gil_scoped_release release;
         return flatness::check_feasibility(trajectory, vehicle, o, time_scale);
       },
@@ -733,7 +754,8 @@ void bind_flatness(py::module_& m) {
       "Feasibility of a 3-D or 4-D trajectory flown time_scale times slower");
 
   py::class_<flatness::SinusoidalReference>(
-      m, "SinusoidalReference", "A built-in reference (circle, figure8, lissajous) with analytic derivatives")
+      m, "SinusoidalReference",
+      "A built-in reference (circle, figure8, lissajous) with analytic derivatives")
       .def_readonly("name", &flatness::SinusoidalReference::name)
       .def_readonly("period", &flatness::SinusoidalReference::period, "s")
       .def("at", &flatness::SinusoidalReference::at, py::arg("t"))
@@ -763,9 +785,11 @@ void bind_flatness(py::module_& m) {
       [](const model::Vehicle& vehicle, const flatness::SinusoidalReference& ref,
          std::optional<double> duration, double time_resolution, double tolerance,
          bool stop_at_first, long max_enclosures) {
-        const auto o = feasibility_options(time_resolution, tolerance, stop_at_first, max_enclosures);
+        const auto o =
+            feasibility_options(time_resolution, tolerance, stop_at_first, max_enclosures);
         const double T = duration.value_or(ref.period);
-        if (!(T > 0.0) || !std::isfinite(T)) throw InputError("duration", "must be positive and finite");
+        if (!(T > 0.0) || !std::isfinite(T))
+          throw InputError("duration", "must be positive and finite");
         const flatness::FlatTrajectory f = [&ref](double t) { return ref.at(t); };
         py::gil_scoped_release release;
         return flatness::check_feasibility(f, T, ref.bounds(), vehicle, o);
@@ -822,7 +846,8 @@ void bind_flatness(py::module_& m) {
       .def_readonly("report", &flatness::FastestAllocationResult::report)
       .def("__repr__", [](const flatness::FastestAllocationResult& r) {
         return "<flatflight.FastestAllocationResult " +
-               (r.found ? "total time " + repr_number(r.total_time) + " s" : std::string("not found")) +
+               (r.found ? "total time " + repr_number(r.total_time) + " s"
+                        : std::string("not found")) +
                ">";
       });
   m.def(

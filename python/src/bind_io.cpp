@@ -63,11 +63,12 @@ void bind_io(py::module_& m) {
   m.def("format_trajectory_json", &io::format_trajectory_json, py::arg("trajectory"),
         "The flatflight JSON text: every double in its shortest round-trip form");
   m.def("parse_trajectory_json", &io::parse_trajectory_json, py::arg("text"),
-        py::arg("source") = "", "A trajectory from flatflight JSON text (source names it in errors)");
+        py::arg("source") = "",
+        "A trajectory from flatflight JSON text (source names it in errors)");
   m.def("read_trajectory_json", &io::read_trajectory_json, py::arg("path"),
         py::call_guard<py::gil_scoped_release>());
-  m.def("write_trajectory_json", &io::write_trajectory_json, py::arg("path"),
-        py::arg("trajectory"), py::call_guard<py::gil_scoped_release>(), "Atomic");
+  m.def("write_trajectory_json", &io::write_trajectory_json, py::arg("path"), py::arg("trajectory"),
+        py::call_guard<py::gil_scoped_release>(), "Atomic");
 
   m.attr("CRAZYFLIE_MAX_PIECES") = io::kCrazyflieMaxPieces;
   m.def(

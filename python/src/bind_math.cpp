@@ -44,8 +44,8 @@ Batch checked_batch(const py::handle& value, std::initializer_list<py::ssize_t> 
       ++k;
     }
     if (nd == 1) one += ",";
-    throw InputError(field, "must have shape " + one + ") or " + many + "), got " +
-                                shape_text(b.array));
+    throw InputError(field,
+                     "must have shape " + one + ") or " + many + "), got " + shape_text(b.array));
   }
   b.single = extra == 0;
   b.count = b.single ? 1 : b.array.shape(0);
@@ -76,7 +76,9 @@ Array map_batch(const py::handle& value, std::initializer_list<py::ssize_t> in_i
   return out;
 }
 
-Eigen::Vector3d get3(const double* p) { return {p[0], p[1], p[2]}; }
+Eigen::Vector3d get3(const double* p) {
+  return {p[0], p[1], p[2]};
+}
 void put3(const Eigen::Vector3d& v, double* o) {
   o[0] = v[0];
   o[1] = v[1];
@@ -107,7 +109,8 @@ void bind_math(py::module_& m) {
           put_matrix(math::exp_so3(get3(in)), o);
         });
       },
-      py::arg("phi"), "exp(hat(phi)), Rodrigues' formula: rotation matrices for rotation vectors (rad).");
+      py::arg("phi"),
+      "exp(hat(phi)), Rodrigues' formula: rotation matrices for rotation vectors (rad).");
   m.def(
       "log_so3",
       [](const py::object& R) {
@@ -125,7 +128,8 @@ void bind_math(py::module_& m) {
         if (a.ndim() == 0) return py::float_(a.data()[0]);
         return a;
       },
-      py::arg("R"), "Rotation angle in [0, pi] rad of R: a float for one (3, 3), (n,) for (n, 3, 3).");
+      py::arg("R"),
+      "Rotation angle in [0, pi] rad of R: a float for one (3, 3), (n,) for (n, 3, 3).");
   m.def(
       "project_to_so3",
       [](const py::object& M) {

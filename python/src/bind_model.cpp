@@ -42,7 +42,9 @@ void put_rotors(const RotorVector& v, double* o) {
   for (Eigen::Index i = 0; i < v.size(); ++i) o[i] = v[i];
 }
 
-Array rotor_array(const RotorVector& v) { return vector_array(Eigen::VectorXd(v)); }
+Array rotor_array(const RotorVector& v) {
+  return vector_array(Eigen::VectorXd(v));
+}
 
 std::string repr_rotor(const Rotor& r) {
   return "Rotor(position_B=" + repr_vector(r.position_B) + ", spin=" + std::to_string(r.spin) +
@@ -56,20 +58,20 @@ std::string repr_rotor(const Rotor& r) {
 
 void check_state(const Vehicle& vehicle, const model::State& s, const std::string& field) {
   if (s.rotor_speeds.size() != vehicle.rotor_count()) {
-    throw InputError(field + ".rotor_speeds",
-                     "has " + std::to_string(s.rotor_speeds.size()) + " values; the " +
-                         vehicle.name() + " has " + std::to_string(vehicle.rotor_count()) +
-                         " rotors");
+    throw InputError(field + ".rotor_speeds", "has " + std::to_string(s.rotor_speeds.size()) +
+                                                  " values; the " + vehicle.name() + " has " +
+                                                  std::to_string(vehicle.rotor_count()) +
+                                                  " rotors");
   }
 }
 
 void check_command(const Vehicle& vehicle, const model::Command& c, const std::string& field) {
   if (c.kind == model::Command::Kind::kRotorSpeeds &&
       c.rotor_speeds.size() != vehicle.rotor_count()) {
-    throw InputError(field + ".rotor_speeds",
-                     "has " + std::to_string(c.rotor_speeds.size()) + " values; the " +
-                         vehicle.name() + " has " + std::to_string(vehicle.rotor_count()) +
-                         " rotors");
+    throw InputError(field + ".rotor_speeds", "has " + std::to_string(c.rotor_speeds.size()) +
+                                                  " values; the " + vehicle.name() + " has " +
+                                                  std::to_string(vehicle.rotor_count()) +
+                                                  " rotors");
   }
 }
 
@@ -158,11 +160,13 @@ void bind_model(py::module_& m) {
       .def_property_readonly("mass", &Vehicle::mass, "kg")
       .def_property_readonly("gravity", &Vehicle::gravity, "m/s^2")
       .def_property_readonly(
-          "inertia", [](const Vehicle& v) { return readonly(matrix_array(Eigen::MatrixXd(v.inertia()))); },
+          "inertia",
+          [](const Vehicle& v) { return readonly(matrix_array(Eigen::MatrixXd(v.inertia()))); },
           "J, kg m^2 (3, 3)")
-      .def_property_readonly(
-          "inertia_inverse",
-          [](const Vehicle& v) { return readonly(matrix_array(Eigen::MatrixXd(v.inertia_inverse()))); })
+      .def_property_readonly("inertia_inverse",
+                             [](const Vehicle& v) {
+                               return readonly(matrix_array(Eigen::MatrixXd(v.inertia_inverse())));
+                             })
       .def_property_readonly("rotor_count", &Vehicle::rotor_count)
       .def_property_readonly("rotors", [](const Vehicle& v) { return v.params().rotors; })
       .def_property_readonly("limits", [](const Vehicle& v) { return v.params().limits; })
@@ -182,7 +186,8 @@ void bind_model(py::module_& m) {
           "force_max", [](const Vehicle& v) { return readonly(rotor_array(v.force_max())); }, "N")
       .def_property_readonly("hover_thrust", &Vehicle::hover_thrust, "m g, N")
       .def(
-          "hover_rotor_speeds", [](const Vehicle& v) { return rotor_array(v.hover_rotor_speeds()); },
+          "hover_rotor_speeds",
+          [](const Vehicle& v) { return rotor_array(v.hover_rotor_speeds()); },
           "Rotor speeds (rad/s) that hold hover")
       .def(
           "wrench_from_forces",
@@ -193,7 +198,8 @@ void bind_model(py::module_& m) {
               for (int i = 0; i < 4; ++i) o[i] = u[i];
             });
           },
-          py::arg("forces"), "[u1, u2] (N, N m) of rotor forces: (rotors,) or (n, rotors) -> (4,) or (n, 4)")
+          py::arg("forces"),
+          "[u1, u2] (N, N m) of rotor forces: (rotors,) or (n, rotors) -> (4,) or (n, 4)")
       .def(
           "wrench_from_speeds",
           [](const Vehicle& v, const py::object& speeds) {
@@ -294,14 +300,15 @@ void bind_model(py::module_& m) {
              s.velocity = vector3(velocity, "velocity");
              s.R_WB = matrix3(R_WB, "R_WB");
              s.omega_B = vector3(omega_B, "omega_B");
-             if (!rotor_speeds.is_none()) s.rotor_speeds = rotor_vector(rotor_speeds, -1, "rotor_speeds");
+             if (!rotor_speeds.is_none())
+               s.rotor_speeds = rotor_vector(rotor_speeds, -1, "rotor_speeds");
              return s;
            }),
            py::kw_only(), py::arg("position") = py::make_tuple(0.0, 0.0, 0.0),
            py::arg("velocity") = py::make_tuple(0.0, 0.0, 0.0),
-           py::arg("R_WB") = py::make_tuple(py::make_tuple(1.0, 0.0, 0.0),
-                                            py::make_tuple(0.0, 1.0, 0.0),
-                                            py::make_tuple(0.0, 0.0, 1.0)),
+           py::arg("R_WB") =
+               py::make_tuple(py::make_tuple(1.0, 0.0, 0.0), py::make_tuple(0.0, 1.0, 0.0),
+                              py::make_tuple(0.0, 0.0, 1.0)),
            py::arg("omega_B") = py::make_tuple(0.0, 0.0, 0.0), py::arg("rotor_speeds") = py::none())
       .def_property_readonly(
           "quaternion_wxyz",
@@ -313,11 +320,11 @@ void bind_model(py::module_& m) {
       .def("__copy__", [](const model::State& s) { return s; })
       .def("__deepcopy__", [](const model::State& s, const py::dict&) { return s; })
       .def("__repr__", [](const model::State& s) {
-        return "State(position=" + repr_vector(s.position) + ", velocity=" +
-               repr_vector(s.velocity) + ", quaternion_wxyz=" +
-               repr_vector(math::quaternion_wxyz_from_rotation(s.R_WB)) + ", omega_B=" +
-               repr_vector(s.omega_B) + ", rotor_speeds=" +
-               repr_vector(Eigen::VectorXd(s.rotor_speeds)) + ")";
+        return "State(position=" + repr_vector(s.position) +
+               ", velocity=" + repr_vector(s.velocity) +
+               ", quaternion_wxyz=" + repr_vector(math::quaternion_wxyz_from_rotation(s.R_WB)) +
+               ", omega_B=" + repr_vector(s.omega_B) +
+               ", rotor_speeds=" + repr_vector(Eigen::VectorXd(s.rotor_speeds)) + ")";
       });
   array_member(state, "position", &model::State::position, "m, world frame, z up");
   array_member(state, "velocity", &model::State::velocity, "m/s, world frame");
@@ -339,8 +346,7 @@ void bind_model(py::module_& m) {
       m, "Command",
       "What a controller sends: a collective thrust (N) and body moment (N m), or rotor speeds "
       "(rad/s). Build with Command.thrust_moment(...) or Command.speeds(...).");
-  command
-      .def_readonly("kind", &model::Command::kind)
+  command.def_readonly("kind", &model::Command::kind)
       .def_readwrite("thrust", &model::Command::thrust, "N, along b3 (thrust_moment)")
       .def_static(
           "thrust_moment",
@@ -387,7 +393,8 @@ void bind_model(py::module_& m) {
       m, "Integrator",
       "Fixed-step RK4 for one vehicle (R kept on SO(3), motor lag integrated exactly).")
       .def(py::init([](Vehicle v, double dt) {
-             if (!(dt > 0.0) || !std::isfinite(dt)) throw InputError("dt", "must be positive and finite");
+             if (!(dt > 0.0) || !std::isfinite(dt))
+               throw InputError("dt", "must be positive and finite");
              return model::Integrator(std::move(v), dt);
            }),
            py::arg("vehicle"), py::arg("dt"))
@@ -456,8 +463,9 @@ void bind_model(py::module_& m) {
       .def_readonly("inertia_xx", &model::PlanarParams::inertia_xx, "kg m^2")
       .def_readonly("gravity", &model::PlanarParams::gravity, "m/s^2")
       .def("__repr__", [](const model::PlanarParams& p) {
-        return "PlanarParams(mass=" + repr_number(p.mass) + ", inertia_xx=" +
-               repr_number(p.inertia_xx) + ", gravity=" + repr_number(p.gravity) + ")";
+        return "PlanarParams(mass=" + repr_number(p.mass) +
+               ", inertia_xx=" + repr_number(p.inertia_xx) + ", gravity=" + repr_number(p.gravity) +
+               ")";
       });
   py::class_<model::PlanarState>(m, "PlanarState", "y, z (m), phi (rad) and their rates")
       .def(py::init([](double y, double z, double phi, double y_dot, double z_dot, double phi_dot) {
@@ -480,7 +488,8 @@ void bind_model(py::module_& m) {
       "planar_step_rk4",
       [](const model::PlanarParams& p, const model::PlanarState& s, double u1, double u2,
          double dt) {
-        if (!(dt > 0.0) || !std::isfinite(dt)) throw InputError("dt", "must be positive and finite");
+        if (!(dt > 0.0) || !std::isfinite(dt))
+          throw InputError("dt", "must be positive and finite");
         return model::planar_step_rk4(p, s, {u1, u2}, dt);
       },
       py::arg("params"), py::arg("state"), py::arg("u1"), py::arg("u2"), py::arg("dt"),

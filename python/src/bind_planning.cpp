@@ -19,7 +19,9 @@ namespace flatflight::python {
 
 namespace {
 
-const char* boundary_name(io::BoundaryKind k) { return k == io::BoundaryKind::kRest ? "rest" : "free"; }
+const char* boundary_name(io::BoundaryKind k) {
+  return k == io::BoundaryKind::kRest ? "rest" : "free";
+}
 
 io::Boundary boundary_argument(const std::optional<std::string>& s, const std::string& field) {
   io::Boundary b;
@@ -64,7 +66,8 @@ std::optional<double> optional_number(const py::handle& v, const std::string& fi
     throw InputError(field, "must be a number (NaN or None: not given)");
   }
   if (std::isnan(x)) return std::nullopt;
-  if (!std::isfinite(x)) throw InputError(field, "must be a finite number (NaN or None: not given)");
+  if (!std::isfinite(x))
+    throw InputError(field, "must be a finite number (NaN or None: not given)");
   return x;
 }
 
@@ -82,10 +85,12 @@ void set_derivative(io::WaypointFile& file, int r, const py::object& value) {
     io::FixedDerivative d;
     bool any = false;
     for (int a = 0; a < 3; ++a) {
-      d.axes[static_cast<std::size_t>(a)] = optional_number(axes[static_cast<std::size_t>(a)], field);
+      d.axes[static_cast<std::size_t>(a)] =
+          optional_number(axes[static_cast<std::size_t>(a)], field);
       any = any || d.axes[static_cast<std::size_t>(a)].has_value();
     }
-    if (any) file.waypoints[static_cast<std::size_t>(j)].derivatives[static_cast<std::size_t>(r - 1)] = d;
+    if (any)
+      file.waypoints[static_cast<std::size_t>(j)].derivatives[static_cast<std::size_t>(r - 1)] = d;
   };
   if (py::isinstance<py::dict>(value)) {
     for (const auto& [index, row] : value.cast<py::dict>()) {
@@ -103,18 +108,17 @@ void set_derivative(io::WaypointFile& file, int r, const py::object& value) {
     throw InputError(key, "must be an (n, 3) array (NaN: not given) or a dict {index: (x, y, z)}");
   }
   const py::list rows = a.attr("tolist")();
-  for (py::ssize_t j = 0; j < n; ++j) put(j, rows[static_cast<std::size_t>(j)], "waypoints[" + std::to_string(j) + "]." + key);
+  for (py::ssize_t j = 0; j < n; ++j)
+    put(j, rows[static_cast<std::size_t>(j)], "waypoints[" + std::to_string(j) + "]." + key);
 }
 
-io::WaypointFile make_waypoint_file(const py::object& positions, const py::object& times,
-                                    const py::object& velocity, const py::object& acceleration,
-                                    const py::object& jerk, const py::object& yaw,
-                                    const py::object& order, const std::optional<std::string>& start,
-                                    const std::optional<std::string>& end,
-                                    std::optional<double> max_speed,
-                                    std::optional<double> max_acceleration,
-                                    const std::optional<std::string>& yaw_mode,
-                                    const py::object& yaw_order, const std::string& source) {
+io::WaypointFile make_waypoint_file(
+    const py::object& positions, const py::object& times, const py::object& velocity,
+    const py::object& acceleration, const py::object& jerk, const py::object& yaw,
+    const py::object& order, const std::optional<std::string>& start,
+    const std::optional<std::string>& end, std::optional<double> max_speed,
+    std::optional<double> max_acceleration, const std::optional<std::string>& yaw_mode,
+    const py::object& yaw_order, const std::string& source) {
   io::WaypointFile f;
   f.source = source;
   const Array p = checked_array(positions, {-1, 3}, "positions");
@@ -125,7 +129,8 @@ io::WaypointFile make_waypoint_file(const py::object& positions, const py::objec
   }
   if (!times.is_none()) {
     const Array t = checked_array(times, {p.shape(0)}, "times");
-    for (py::ssize_t j = 0; j < p.shape(0); ++j) f.waypoints[static_cast<std::size_t>(j)].time = t.data()[j];
+    for (py::ssize_t j = 0; j < p.shape(0); ++j)
+      f.waypoints[static_cast<std::size_t>(j)].time = t.data()[j];
   }
   set_derivative(f, 1, velocity);
   set_derivative(f, 2, acceleration);
@@ -135,7 +140,8 @@ io::WaypointFile make_waypoint_file(const py::object& positions, const py::objec
     if (!py::isinstance<py::sequence>(yaw) && !py::isinstance<py::array>(yaw)) {
       throw InputError("yaw", "must be a sequence of one angle (rad, or None) per waypoint");
     }
-    const py::list values = py::isinstance<py::array>(yaw) ? py::list(yaw.attr("tolist")()) : py::list(y);
+    const py::list values =
+        py::isinstance<py::array>(yaw) ? py::list(yaw.attr("tolist")()) : py::list(y);
     if (static_cast<py::ssize_t>(values.size()) != p.shape(0)) {
       throw InputError("yaw", "needs one angle per waypoint: " + std::to_string(p.shape(0)) +
                                   ", got " + std::to_string(values.size()));
@@ -168,17 +174,20 @@ io::WaypointFile waypoint_file_of(const py::object& waypoints) {
   if (py::isinstance<py::str>(waypoints) || py::hasattr(waypoints, "__fspath__")) {
     return io::read_waypoints(waypoints.cast<std::filesystem::path>());
   }
-  throw InputError("waypoints", "must be a WaypointFile (waypoint_file(), read_waypoints()) or a path");
+  throw InputError("waypoints",
+                   "must be a WaypointFile (waypoint_file(), read_waypoints()) or a path");
 }
 
 py::object fixed_derivatives(const io::WaypointFile& f, int r) {
-  if (r < 1 || r > 3) throw InputError("derivative", "must be 1 (velocity), 2 (acceleration) or 3 (jerk)");
+  if (r < 1 || r > 3)
+    throw InputError("derivative", "must be 1 (velocity), 2 (acceleration) or 3 (jerk)");
   py::dict out;
   for (std::size_t j = 0; j < f.waypoints.size(); ++j) {
     const auto& d = f.waypoints[j].derivatives[static_cast<std::size_t>(r - 1)];
     if (!d) continue;
     py::list axes;
-    for (const auto& a : d->axes) axes.append(a ? py::object(py::float_(*a)) : py::object(py::none()));
+    for (const auto& a : d->axes)
+      axes.append(a ? py::object(py::float_(*a)) : py::object(py::none()));
     out[py::int_(j)] = py::tuple(axes);
   }
   return out;
@@ -231,7 +240,8 @@ planning::Polytope make_polytope(const py::object& normals, const py::object& of
 template <class F>
 void per_waypoint(const py::object& values, std::size_t count, const std::string& field, F set) {
   if (values.is_none()) return;
-  if (!py::isinstance<py::dict>(values)) throw InputError(field, "must be a dict {waypoint index: value}");
+  if (!py::isinstance<py::dict>(values))
+    throw InputError(field, "must be a dict {waypoint index: value}");
   for (const auto& [key, value] : values.cast<py::dict>()) {
     const long j = py::cast<long>(key);
     if (j < 0 || static_cast<std::size_t>(j) >= count) {
@@ -242,13 +252,10 @@ void per_waypoint(const py::object& values, std::size_t count, const std::string
   }
 }
 
-planning::PlanningProblem make_planning_problem(const planning::World& world,
-                                                const py::object& waypoints,
-                                                const std::optional<planning::Window>& window,
-                                                const std::optional<double>& clearance,
-                                                const py::object& velocity,
-                                                const py::object& thrust_direction,
-                                                const py::object& thrust) {
+planning::PlanningProblem make_planning_problem(
+    const planning::World& world, const py::object& waypoints,
+    const std::optional<planning::Window>& window, const std::optional<double>& clearance,
+    const py::object& velocity, const py::object& thrust_direction, const py::object& thrust) {
   const Rows p = checked_rows(waypoints, 3, -1, "waypoints");
   planning::PlanningProblem problem{world, {}, window, clearance};
   for (py::ssize_t k = 0; k < p.count; ++k) {
@@ -258,13 +265,17 @@ planning::PlanningProblem make_planning_problem(const planning::World& world,
   }
   auto& ws = problem.waypoints;
   per_waypoint(velocity, ws.size(), "velocity",
-               [&ws](std::size_t j, const py::handle& v, const std::string& f) { ws[j].velocity = vector3(v, f); });
+               [&ws](std::size_t j, const py::handle& v, const std::string& f) {
+                 ws[j].velocity = vector3(v, f);
+               });
   per_waypoint(thrust_direction, ws.size(), "thrust_direction",
                [&ws](std::size_t j, const py::handle& v, const std::string& f) {
                  ws[j].thrust_direction = vector3(v, f);
                });
   per_waypoint(thrust, ws.size(), "thrust",
-               [&ws](std::size_t j, const py::handle& v, const std::string& f) { ws[j].thrust = finite_number(v, f); });
+               [&ws](std::size_t j, const py::handle& v, const std::string& f) {
+                 ws[j].thrust = finite_number(v, f);
+               });
   if (clearance) finite_number(py::float_(*clearance), "clearance");
   return problem;
 }
@@ -332,7 +343,8 @@ void bind_obstacle_planner(py::module_& m) {
                                Array out = new_array({static_cast<py::ssize_t>(p.faces.size()), 3});
                                for (std::size_t k = 0; k < p.faces.size(); ++k)
                                  for (int d = 0; d < 3; ++d)
-                                   out.mutable_data()[3 * k + static_cast<std::size_t>(d)] = p.faces[k].normal[d];
+                                   out.mutable_data()[3 * k + static_cast<std::size_t>(d)] =
+                                       p.faces[k].normal[d];
                                return out;
                              })
       .def_property_readonly("offsets",
@@ -365,12 +377,16 @@ void bind_obstacle_planner(py::module_& m) {
                return planning::Window{vector3(centre, "window.centre"),
                                        vector3(normal, "window.normal"),
                                        vector3(long_axis, "window.long_axis"),
-                                       long_side, short_side, thickness, frame_width,
+                                       long_side,
+                                       short_side,
+                                       thickness,
+                                       frame_width,
                                        after_waypoint};
              }),
              py::arg("centre"), py::arg("normal"), py::arg("long_axis"), py::kw_only(),
              py::arg("long_side"), py::arg("short_side"), py::arg("thickness") = 0.0,
-             py::arg("frame_width") = planning::Window{}.frame_width, py::arg("after_waypoint") = 0);
+             py::arg("frame_width") = planning::Window{}.frame_width,
+             py::arg("after_waypoint") = 0);
   array_member(window, "centre", &planning::Window::centre, "m");
   array_member(window, "normal", &planning::Window::normal, "direction of passage");
   array_member(window, "long_axis", &planning::Window::long_axis, "long side's direction");
@@ -396,18 +412,19 @@ void bind_obstacle_planner(py::module_& m) {
       .def_readonly("world", &planning::PlanningProblem::world)
       .def_readonly("window", &planning::PlanningProblem::window)
       .def_readonly("clearance", &planning::PlanningProblem::clearance)
-      .def_property_readonly("waypoints",
-                             [](const planning::PlanningProblem& p) {
-                               Array out = new_array({static_cast<py::ssize_t>(p.waypoints.size()), 3});
-                               for (std::size_t j = 0; j < p.waypoints.size(); ++j)
-                                 for (int d = 0; d < 3; ++d)
-                                   out.mutable_data()[3 * j + static_cast<std::size_t>(d)] =
-                                       p.waypoints[j].position[d];
-                               return out;
-                             })
+      .def_property_readonly(
+          "waypoints",
+          [](const planning::PlanningProblem& p) {
+            Array out = new_array({static_cast<py::ssize_t>(p.waypoints.size()), 3});
+            for (std::size_t j = 0; j < p.waypoints.size(); ++j)
+              for (int d = 0; d < 3; ++d)
+                out.mutable_data()[3 * j + static_cast<std::size_t>(d)] =
+                    p.waypoints[j].position[d];
+            return out;
+          })
       .def("__repr__", [](const planning::PlanningProblem& p) {
-        return "<flatflight.PlanningProblem " + std::to_string(p.waypoints.size()) + " waypoints, " +
-               std::to_string(p.world.obstacles.size()) + " obstacles" +
+        return "<flatflight.PlanningProblem " + std::to_string(p.waypoints.size()) +
+               " waypoints, " + std::to_string(p.world.obstacles.size()) + " obstacles" +
                (p.window ? ", a window>" : ">");
       });
 
@@ -418,28 +435,30 @@ void bind_obstacle_planner(py::module_& m) {
 
   py::class_<planning::Plan>(m, "Plan", "A certified collision-free minimum-snap trajectory")
       .def_readonly("trajectory", &planning::Plan::trajectory, "4 axes: x, y, z (m), yaw (rad)")
-      .def_property_readonly("waypoint_times",
-                             [](const planning::Plan& p) { return to_array(p.waypoint_times); },
-                             "s, when each waypoint is reached")
+      .def_property_readonly(
+          "waypoint_times", [](const planning::Plan& p) { return to_array(p.waypoint_times); },
+          "s, when each waypoint is reached")
       .def_readonly("window_time", &planning::Plan::window_time, "s, the window's plane crossed")
       .def_readonly("clearance_required", &planning::Plan::clearance_required, "m")
-      .def_property_readonly("clearance",
-                             [](const planning::Plan& p) { return clearance_dict(p.clearance); },
-                             "The centre to the obstacles, certified: lower, upper (m), time (s), "
-                             "obstacle")
-      .def_property_readonly("window_clearance",
-                             [](const planning::Plan& p) -> py::object {
-                               if (!p.window) return py::none();
-                               return clearance_dict(p.window_clearance);
-                             },
-                             "The box to the window's frame, or None")
-      .def_property_readonly("window",
-                             [](const planning::Plan& p) -> py::object {
-                               if (!p.window) return py::none();
-                               return passage_dict(*p.window);
-                             },
-                             "The passage (speed m/s, roll, tilt, yaw rad, thrust N, attitude "
-                             "R_WB, ...) or None")
+      .def_property_readonly(
+          "clearance", [](const planning::Plan& p) { return clearance_dict(p.clearance); },
+          "The centre to the obstacles, certified: lower, upper (m), time (s), "
+          "obstacle")
+      .def_property_readonly(
+          "window_clearance",
+          [](const planning::Plan& p) -> py::object {
+            if (!p.window) return py::none();
+            return clearance_dict(p.window_clearance);
+          },
+          "The box to the window's frame, or None")
+      .def_property_readonly(
+          "window",
+          [](const planning::Plan& p) -> py::object {
+            if (!p.window) return py::none();
+            return passage_dict(*p.window);
+          },
+          "The passage (speed m/s, roll, tilt, yaw rad, thrust N, attitude "
+          "R_WB, ...) or None")
       .def_readonly("radius", &planning::Plan::radius, "the planning sphere, m")
       .def_readonly("feasible", &planning::Plan::feasible)
       .def_readonly("feasibility", &planning::Plan::feasibility)
@@ -447,8 +466,9 @@ void bind_obstacle_planner(py::module_& m) {
                              [](const planning::Plan& p) { return statistics_dict(p.statistics); })
       .def("__repr__", [](const planning::Plan& p) {
         return "<flatflight.Plan " + std::to_string(p.trajectory.piece_count()) + " pieces, " +
-               repr_number(p.trajectory.total_duration()) + " s, clearance >= " +
-               repr_number(p.clearance.lower) + " m" + (p.feasible ? "" : ", infeasible") + ">";
+               repr_number(p.trajectory.total_duration()) +
+               " s, clearance >= " + repr_number(p.clearance.lower) + " m" +
+               (p.feasible ? "" : ", infeasible") + ">";
       });
 
   m.def(
@@ -457,7 +477,8 @@ void bind_obstacle_planner(py::module_& m) {
          double max_acceleration, bool check_feasibility, double yaw, int max_stretches) {
         planning::PlannerOptions o;
         o.trajectory.max_speed = finite_number(py::float_(max_speed), "max_speed");
-        o.trajectory.max_acceleration = finite_number(py::float_(max_acceleration), "max_acceleration");
+        o.trajectory.max_acceleration =
+            finite_number(py::float_(max_acceleration), "max_acceleration");
         o.check_feasibility = check_feasibility;
         o.yaw = finite_number(py::float_(yaw), "yaw");
         o.max_stretches = max_stretches;
@@ -492,7 +513,9 @@ void bind_planning(py::module_& m) {
           [](const io::WaypointFile& f) {
             Array out = new_array({static_cast<py::ssize_t>(f.waypoints.size()), 3});
             for (std::size_t j = 0; j < f.waypoints.size(); ++j)
-              for (int d = 0; d < 3; ++d) out.mutable_data()[3 * j + static_cast<std::size_t>(d)] = f.waypoints[j].position[d];
+              for (int d = 0; d < 3; ++d)
+                out.mutable_data()[3 * j + static_cast<std::size_t>(d)] =
+                    f.waypoints[j].position[d];
             return out;
           },
           "(n, 3), m")
@@ -517,11 +540,14 @@ void bind_planning(py::module_& m) {
            "The fixed derivative r (1 velocity, 2 acceleration, 3 jerk): {waypoint index: (x, y, "
            "z) with None for a free axis}")
       .def_readonly("order", &io::WaypointFile::order, "2, 3, 4 or None (minimum snap)")
-      .def_property_readonly("start", [](const io::WaypointFile& f) { return boundary_name(f.start.kind); })
-      .def_property_readonly("end", [](const io::WaypointFile& f) { return boundary_name(f.end.kind); })
+      .def_property_readonly("start",
+                             [](const io::WaypointFile& f) { return boundary_name(f.start.kind); })
+      .def_property_readonly("end",
+                             [](const io::WaypointFile& f) { return boundary_name(f.end.kind); })
       .def_readonly("max_speed", &io::WaypointFile::max_speed)
       .def_readonly("max_acceleration", &io::WaypointFile::max_acceleration)
-      .def_property_readonly("yaw_mode", [](const io::WaypointFile& f) { return yaw_mode_name(f.yaw_mode); })
+      .def_property_readonly("yaw_mode",
+                             [](const io::WaypointFile& f) { return yaw_mode_name(f.yaw_mode); })
       .def_readonly("yaw_order", &io::WaypointFile::yaw_order)
       .def_property_readonly("has_times", &io::WaypointFile::has_times)
       .def("__repr__", [](const io::WaypointFile& f) {
@@ -547,8 +573,8 @@ void bind_planning(py::module_& m) {
                                         "A waypoint file's minimum-derivative problem")
       .def_readonly("position", &planning::WaypointProblem::position,
                     "The 3-axis MinimumDerivativeProblem (e.g. for time allocation)")
-      .def_property_readonly("yaw_mode",
-                             [](const planning::WaypointProblem& p) { return yaw_mode_name(p.yaw_mode); })
+      .def_property_readonly(
+          "yaw_mode", [](const planning::WaypointProblem& p) { return yaw_mode_name(p.yaw_mode); })
       .def_readonly("yaw_order", &planning::WaypointProblem::yaw_order)
       .def_readonly("durations_allocated", &planning::WaypointProblem::durations_allocated);
   m.def(
@@ -588,9 +614,9 @@ void bind_planning(py::module_& m) {
   m.def(
       "plan",
       [](const py::object& waypoints, const py::object& durations, const py::object& order) {
-        const trajectory::MinimumDerivativeProblem problem(
-            order_argument(order, "order"), columns_of_rows(waypoints, "waypoints"),
-            double_list(durations, "durations"));
+        const trajectory::MinimumDerivativeProblem problem(order_argument(order, "order"),
+                                                           columns_of_rows(waypoints, "waypoints"),
+                                                           double_list(durations, "durations"));
         trajectory::MinimumDerivativeSolution s;
         {
           py::gil_scoped_release release;

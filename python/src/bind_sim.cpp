@@ -161,9 +161,9 @@ sim::Agent make_agent(const model::Vehicle& vehicle, const ControllerHandle* con
   // With a sequencer the agent's own controller is unused; it still needs one.
   sim::Agent a{vehicle,
                model::State{},
-               controller ? controller->controller
-                          : control::AnyController(
-                                control::RotorSpeedHold(vehicle.hover_rotor_speeds())),
+               controller
+                   ? controller->controller
+                   : control::AnyController(control::RotorSpeedHold(vehicle.hover_rotor_speeds())),
                reference_function(reference, vehicle, "reference"),
                control_rate,
                {},
@@ -185,7 +185,8 @@ sim::Agent make_agent(const model::Vehicle& vehicle, const ControllerHandle* con
     };
   } else if (!disturbance.is_none()) {
     if (!PyCallable_Check(disturbance.ptr())) {
-      throw InputError("disturbance", "must be None, a Disturbance or a callable (t, state) -> Disturbance");
+      throw InputError("disturbance",
+                       "must be None, a Disturbance or a callable (t, state) -> Disturbance");
     }
     a.disturbance = [fn = PyObjectRef(disturbance)](double t, const model::State& s) {
       py::gil_scoped_acquire gil;
@@ -357,7 +358,8 @@ void bind_sim(py::module_& m) {
       "(s), log rate (Hz), settle time (s), initial state (None: at rest at the start)")
       .def(py::init<>())
       .def_property(
-          "controller", [](const sim::FlightSettings& s) { return std::string(sim::to_string(s.controller)); },
+          "controller",
+          [](const sim::FlightSettings& s) { return std::string(sim::to_string(s.controller)); },
           [](sim::FlightSettings& s, const std::string& name) {
             s.controller = sim::controller_kind_from_name(name);
           },
@@ -377,9 +379,9 @@ void bind_sim(py::module_& m) {
         return std::string("FlightSettings(controller='") + sim::to_string(s.controller) +
                "', feed_forward=" + (s.geometric_options.feed_forward ? "True" : "False") +
                ", motor_lag_compensation=" + (s.motor_lag_compensation ? "True" : "False") +
-               ", control_rate=" + repr_number(s.control_rate) + ", physics_dt=" +
-               repr_number(s.physics_dt) + ", log_rate=" + repr_number(s.log_rate) +
-               ", settle=" + repr_number(s.settle) + ")";
+               ", control_rate=" + repr_number(s.control_rate) +
+               ", physics_dt=" + repr_number(s.physics_dt) +
+               ", log_rate=" + repr_number(s.log_rate) + ", settle=" + repr_number(s.settle) + ")";
       });
 
   py::class_<sim::FlightMetrics>(m, "FlightMetrics", "What a flight measured (m, m/s, rad)")
@@ -399,8 +401,8 @@ void bind_sim(py::module_& m) {
                ", max_tilt=" + repr_number(f.max_tilt) + ")";
       });
 
-  py::class_<sim::FlightResult>(m, "FlightResult",
-                                "A flown trajectory: feasibility, the simulation and its log, metrics")
+  py::class_<sim::FlightResult>(
+      m, "FlightResult", "A flown trajectory: feasibility, the simulation and its log, metrics")
       .def_readonly("vehicle", &sim::FlightResult::vehicle, "the vehicle's name")
       .def_readonly("settings", &sim::FlightResult::settings)
       .def_readonly("trajectory", &sim::FlightResult::trajectory)
@@ -426,7 +428,8 @@ void bind_sim(py::module_& m) {
           py::arg("source") = "", "summary.json's text")
       .def(
           "write",
-          [](const sim::FlightResult& r, const std::filesystem::path& dir, const std::string& source) {
+          [](const sim::FlightResult& r, const std::filesystem::path& dir,
+             const std::string& source) {
             const io::FlightFiles f = io::write_flight(dir, r, source);
             py::dict d;
             d["trajectory"] = f.trajectory;
@@ -460,7 +463,8 @@ void bind_sim(py::module_& m) {
                        const py::object& reference, const std::optional<model::State>& initial,
                        double control_rate, const py::object& disturbance,
                        const std::shared_ptr<control::Sequencer>& sequencer) {
-             return make_agent(v, controller, reference, initial, control_rate, disturbance, sequencer);
+             return make_agent(v, controller, reference, initial, control_rate, disturbance,
+                               sequencer);
            }),
            py::arg("vehicle"), py::kw_only(), py::arg("controller") = py::none(),
            py::arg("reference") = py::none(), py::arg("initial") = py::none(),
@@ -475,20 +479,22 @@ void bind_sim(py::module_& m) {
       .def_readonly("control_rate", &sim::Agent::control_rate);
 
   py::class_<sim::Impulse>(m, "Impulse", "A collision-like impulse on one agent")
-      .def(py::init([](double time, int agent, const py::object& linear, const py::object& angular) {
-             return sim::Impulse{time, agent, vector3(linear, "linear_W"), vector3(angular, "angular_B")};
-           }),
-           py::kw_only(), py::arg("time"), py::arg("agent") = 0,
-           py::arg("linear_W") = py::make_tuple(0.0, 0.0, 0.0),
-           py::arg("angular_B") = py::make_tuple(0.0, 0.0, 0.0), "N s (world), N m s (body)")
+      .def(
+          py::init([](double time, int agent, const py::object& linear, const py::object& angular) {
+            return sim::Impulse{time, agent, vector3(linear, "linear_W"),
+                                vector3(angular, "angular_B")};
+          }),
+          py::kw_only(), py::arg("time"), py::arg("agent") = 0,
+          py::arg("linear_W") = py::make_tuple(0.0, 0.0, 0.0),
+          py::arg("angular_B") = py::make_tuple(0.0, 0.0, 0.0), "N s (world), N m s (body)")
       .def_readonly("time", &sim::Impulse::time)
       .def_readonly("agent", &sim::Impulse::agent);
 
   m.def(
       "simulate",
-      [](const std::vector<sim::Agent>& agents, double duration, double physics_dt,
-         double log_rate, const std::vector<sim::Impulse>& impulses, bool collisions,
-         double restitution, double max_position, double max_speed, double max_body_rate) {
+      [](const std::vector<sim::Agent>& agents, double duration, double physics_dt, double log_rate,
+         const std::vector<sim::Impulse>& impulses, bool collisions, double restitution,
+         double max_position, double max_speed, double max_body_rate) {
         sim::Options o;
         o.duration = duration;
         o.physics_dt = physics_dt;
@@ -499,7 +505,8 @@ void bind_sim(py::module_& m) {
         o.max_position = max_position;
         o.max_speed = max_speed;
         o.max_body_rate = max_body_rate;
-        for (const double v : {duration, physics_dt, log_rate, restitution}) require_finite(v, "options");
+        for (const double v : {duration, physics_dt, log_rate, restitution})
+          require_finite(v, "options");
         py::gil_scoped_release release;
         return sim::simulate(agents, o);
       },
@@ -516,10 +523,10 @@ void bind_sim(py::module_& m) {
       m, "ConvergenceCriterion",
       "Converged: in the last `window` s every control step is within attitude (rad), "
       "body_rate (rad/s), speed (m/s), position (m) of hover")
-      .def(py::init([](double attitude, double body_rate, double speed, double position,
-                       double window) {
-             return sim::ConvergenceCriterion{attitude, body_rate, speed, position, window};
-           }),
+      .def(py::init(
+               [](double attitude, double body_rate, double speed, double position, double window) {
+                 return sim::ConvergenceCriterion{attitude, body_rate, speed, position, window};
+               }),
            py::kw_only(), py::arg("attitude") = 0.05, py::arg("body_rate") = 0.1,
            py::arg("speed") = 0.1, py::arg("position") = 0.1, py::arg("window") = 0.5)
       .def_readwrite("attitude", &sim::ConvergenceCriterion::attitude)
@@ -569,7 +576,8 @@ void bind_sim(py::module_& m) {
         Array w = new_array({static_cast<py::ssize_t>(initial.size()), 3});
         for (std::size_t k = 0; k < initial.size(); ++k) {
           put_matrix(initial[k].R_WB, R.mutable_data() + 9 * k);
-          for (int i = 0; i < 3; ++i) w.mutable_data()[3 * k + static_cast<std::size_t>(i)] = initial[k].omega_B[i];
+          for (int i = 0; i < 3; ++i)
+            w.mutable_data()[3 * k + static_cast<std::size_t>(i)] = initial[k].omega_B[i];
         }
         py::dict d;
         d["R_WB"] = R;
@@ -603,18 +611,25 @@ void bind_sim(py::module_& m) {
            })
       .def(
           "fraction_by_angle",
-          [](const TrialOutcomes& t, int bins) { return bins_dict(sim::fraction_by_angle(t.outcomes, bins)); },
-          py::arg("bins"), "Converged fraction per bin of the initial angle on [0, pi]: dict of lower, upper, trials, converged, fraction")
+          [](const TrialOutcomes& t, int bins) {
+            return bins_dict(sim::fraction_by_angle(t.outcomes, bins));
+          },
+          py::arg("bins"),
+          "Converged fraction per bin of the initial angle on [0, pi]: dict of lower, upper, "
+          "trials, converged, fraction")
       .def(
           "fraction_by_rate",
           [](const TrialOutcomes& t, int bins, std::optional<double> max_rate) {
-            return bins_dict(sim::fraction_by_rate(t.outcomes, bins, max_rate.value_or(t.max_body_rate)));
+            return bins_dict(
+                sim::fraction_by_rate(t.outcomes, bins, max_rate.value_or(t.max_body_rate)));
           },
-          py::arg("bins"), py::arg("max_rate") = py::none(), "The same per bin of |omega(0)| on [0, max_rate]")
+          py::arg("bins"), py::arg("max_rate") = py::none(),
+          "The same per bin of |omega(0)| on [0, max_rate]")
       .def(
           "rate_at_fraction",
           [](const TrialOutcomes& t, int bins, double fraction, std::optional<double> max_rate) {
-            return sim::rate_at_fraction(t.outcomes, bins, max_rate.value_or(t.max_body_rate), fraction);
+            return sim::rate_at_fraction(t.outcomes, bins, max_rate.value_or(t.max_body_rate),
+                                         fraction);
           },
           py::arg("bins"), py::arg("fraction"), py::arg("max_rate") = py::none(),
           "|omega(0)| (rad/s) at which the converged fraction first falls below `fraction`")
@@ -626,7 +641,8 @@ void bind_sim(py::module_& m) {
   m.def(
       "run_trials",
       [](const model::Vehicle& v, const ControllerHandle& controller,
-         const std::optional<sim::MonteCarloOptions>& options, const std::optional<py::dict>& initial,
+         const std::optional<sim::MonteCarloOptions>& options,
+         const std::optional<py::dict>& initial,
          const std::optional<control::GeometricGains>& basin_gains) {
         const sim::MonteCarloOptions o = options.value_or(sim::MonteCarloOptions{});
         sim::validate(o);

@@ -19,7 +19,8 @@ using trajectory::MinimumDerivativeProblem;
 using trajectory::PiecewisePolynomial;
 
 int order_argument(const py::handle& order, const std::string& field) {
-  if (py::isinstance<py::str>(order)) return trajectory::order_from_name(order.cast<std::string>(), field);
+  if (py::isinstance<py::str>(order))
+    return trajectory::order_from_name(order.cast<std::string>(), field);
   if (py::isinstance<py::int_>(order) && !py::isinstance<py::bool_>(order)) {
     const long k = order.cast<long>();
     if (k < 2 || k > 4) {
@@ -133,8 +134,8 @@ void bind_trajectory(py::module_& m) {
       .def_property_readonly("degree", &PiecewisePolynomial::degree)
       .def_property_readonly("piece_count", &PiecewisePolynomial::piece_count)
       .def_property_readonly(
-          "durations", [](const PiecewisePolynomial& t) { return readonly(to_array(t.durations())); },
-          "T_i, s")
+          "durations",
+          [](const PiecewisePolynomial& t) { return readonly(to_array(t.durations())); }, "T_i, s")
       .def_property_readonly(
           "breakpoints",
           [](const PiecewisePolynomial& t) { return readonly(to_array(t.breakpoints())); },
@@ -163,7 +164,8 @@ void bind_trajectory(py::module_& m) {
           [](const PiecewisePolynomial& a, const PiecewisePolynomial& b) {
             const auto ca = a.coefficients(), cb = b.coefficients();
             return a.dimension() == b.dimension() && a.degree() == b.degree() &&
-                   a.durations() == b.durations() && std::equal(ca.begin(), ca.end(), cb.begin(), cb.end());
+                   a.durations() == b.durations() &&
+                   std::equal(ca.begin(), ca.end(), cb.begin(), cb.end());
           },
           py::arg("other"), "Exactly equal (every duration and coefficient bit for bit)")
       .def("__repr__", &repr_trajectory)
@@ -204,11 +206,13 @@ void bind_trajectory(py::module_& m) {
             const Eigen::VectorXd v = vector_any(value, "value");
             if (v.size() != p.dimension()) {
               throw InputError("value", "needs " + std::to_string(p.dimension()) +
-                                            " values (one per axis), got " + std::to_string(v.size()));
+                                            " values (one per axis), got " +
+                                            std::to_string(v.size()));
             }
             p.fix(waypoint, derivative, v);
           },
-          py::arg("waypoint"), py::arg("derivative"), py::arg("value"), py::arg("axis") = py::none(),
+          py::arg("waypoint"), py::arg("derivative"), py::arg("value"),
+          py::arg("axis") = py::none(),
           "Fix derivative (0..k-1) at a waypoint: value (dimension,) for all axes, or a number "
           "with axis")
       .def(
@@ -235,13 +239,14 @@ void bind_trajectory(py::module_& m) {
       .def_readonly("trajectory", &trajectory::MinimumDerivativeSolution::trajectory)
       .def_readonly("cost", &trajectory::MinimumDerivativeSolution::cost,
                     "J = sum over axes and pieces of int |p^(k)|^2")
-      .def_property_readonly("cost_per_axis",
-                             [](const trajectory::MinimumDerivativeSolution& s) {
-                               return to_array(s.cost_per_axis);
-                             })
+      .def_property_readonly(
+          "cost_per_axis",
+          [](const trajectory::MinimumDerivativeSolution& s) { return to_array(s.cost_per_axis); })
       .def_property_readonly(
           "duration_gradient",
-          [](const trajectory::MinimumDerivativeSolution& s) { return to_array(s.duration_gradient); },
+          [](const trajectory::MinimumDerivativeSolution& s) {
+            return to_array(s.duration_gradient);
+          },
           "dJ/dT_i when asked for, else empty")
       .def("__repr__", [](const trajectory::MinimumDerivativeSolution& s) {
         return "<flatflight.MinimumDerivativeSolution cost " + repr_number(s.cost) + ", " +
@@ -263,11 +268,14 @@ void bind_trajectory(py::module_& m) {
         "The published reference problem: N pieces of 1 s, waypoints from std::mt19937(42)");
   m.def("trajectory_cost", &trajectory::trajectory_cost, py::arg("trajectory"), py::arg("order"),
         "J of any trajectory, exactly (Gauss-Legendre)");
-  m.def("order_name", &trajectory::order_name, py::arg("order"), "2 -> 'acc', 3 -> 'jerk', 4 -> 'snap'");
+  m.def("order_name", &trajectory::order_name, py::arg("order"),
+        "2 -> 'acc', 3 -> 'jerk', 4 -> 'snap'");
 
   m.def(
       "unwrap_angles",
-      [](const py::object& a) { return to_array(trajectory::unwrap_angles(double_list(a, "angles"))); },
+      [](const py::object& a) {
+        return to_array(trajectory::unwrap_angles(double_list(a, "angles")));
+      },
       py::arg("angles"), "Each angle moved by multiples of 2 pi to lie within pi of the previous");
   m.def(
       "plan_yaw",
@@ -301,17 +309,17 @@ void bind_trajectory(py::module_& m) {
       "trapezoidal_durations",
       [](const py::object& waypoints, double max_speed, double max_acceleration,
          double min_duration) {
-        return to_array(trajectory::trapezoidal_durations(columns_of_rows(waypoints, "waypoints"),
-                                                          max_speed, max_acceleration, min_duration));
+        return to_array(trajectory::trapezoidal_durations(
+            columns_of_rows(waypoints, "waypoints"), max_speed, max_acceleration, min_duration));
       },
       py::arg("waypoints"), py::kw_only(), py::arg("max_speed"), py::arg("max_acceleration"),
       py::arg("min_duration") = 1e-3,
       "Rest-to-rest trapezoidal speed profile per piece (m/s, m/s^2): durations (s)");
 
   py::class_<trajectory::TimeAllocationResult>(m, "TimeAllocationResult")
-      .def_property_readonly("durations", [](const trajectory::TimeAllocationResult& r) {
-        return to_array(r.durations);
-      })
+      .def_property_readonly(
+          "durations",
+          [](const trajectory::TimeAllocationResult& r) { return to_array(r.durations); })
       .def_readonly("solution", &trajectory::TimeAllocationResult::solution)
       .def_readonly("objective", &trajectory::TimeAllocationResult::objective)
       .def_readonly("iterations", &trajectory::TimeAllocationResult::iterations)

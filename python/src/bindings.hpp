@@ -79,7 +79,8 @@ Times checked_times(const py::handle& value, const std::string& field);
 
 // InputError(field + ".rotor_speeds") unless the state / command has one speed per rotor of
 // the vehicle (the library indexes rotors by the vehicle's count).
-void check_state(const model::Vehicle& vehicle, const model::State& state, const std::string& field);
+void check_state(const model::Vehicle& vehicle, const model::State& state,
+                 const std::string& field);
 void check_command(const model::Vehicle& vehicle, const model::Command& command,
                    const std::string& field);
 

@@ -158,8 +158,8 @@ Times checked_times(const py::handle& value, const std::string& field) {
   Times t;
   t.array = as_float64(value, field);
   if (t.array.ndim() > 1) {
-    throw InputError(field, "must be a number or a 1-D array of times, got shape " +
-                                shape_text(t.array));
+    throw InputError(field,
+                     "must be a number or a 1-D array of times, got shape " + shape_text(t.array));
   }
   t.single = t.array.ndim() == 0;
   require_all_finite(t.array, field);
