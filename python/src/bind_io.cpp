@@ -33,6 +33,26 @@ py::dict samples_dict(const io::SampledTrajectory& s) {
   return out;
 }
 
+// The readers' warnings (a jump in jerk between pieces, ...) as Python UserWarnings.
+void warn_all(const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings) {
+    if (PyErr_WarnEx(PyExc_UserWarning, w.c_str(), 1) != 0) throw py::error_already_set();
+  }
+}
+
+// Runs read(&warnings) with the GIL released, then warns.
+template <class Read>
+PiecewisePolynomial reading(Read read) {
+  std::vector<std::string> warnings;
+  PiecewisePolynomial t;
+  {
+    py::gil_scoped_release release;
+    t = read(&warnings);
+  }
+  warn_all(warnings);
+  return t;
+}
+
 }  // namespace
 
 void bind_io(py::module_& m) {
@@ -40,8 +60,7 @@ void bind_io(py::module_& m) {
   m.def(
       "read_trajectory",
       [](const path& p) {
-        py::gil_scoped_release release;
-        return io::read_trajectory(p);
+        return reading([&p](std::vector<std::string>* w) { return io::read_trajectory(p, w); });
       },
       py::arg("path"),
       "A flatflight JSON trajectory (.json, or contents starting with '{') or a Crazyflie CSV "
@@ -62,11 +81,22 @@ void bind_io(py::module_& m) {
 
   m.def("format_trajectory_json", &io::format_trajectory_json, py::arg("trajectory"),
         "The flatflight JSON text: every double in its shortest round-trip form");
-  m.def("parse_trajectory_json", &io::parse_trajectory_json, py::arg("text"),
-        py::arg("source") = "",
-        "A trajectory from flatflight JSON text (source names it in errors)");
-  m.def("read_trajectory_json", &io::read_trajectory_json, py::arg("path"),
-        py::call_guard<py::gil_scoped_release>());
+  m.def(
+      "parse_trajectory_json",
+      [](const std::string& text, const std::string& source) {
+        return reading([&](std::vector<std::string>* w) {
+          return io::parse_trajectory_json(text, source, w);
+        });
+      },
+      py::arg("text"), py::arg("source") = "",
+      "A trajectory from flatflight JSON text (source names it in errors)");
+  m.def(
+      "read_trajectory_json",
+      [](const path& p) {
+        return reading(
+            [&p](std::vector<std::string>* w) { return io::read_trajectory_json(p, w); });
+      },
+      py::arg("path"));
   m.def("write_trajectory_json", &io::write_trajectory_json, py::arg("path"), py::arg("trajectory"),
         py::call_guard<py::gil_scoped_release>(), "Atomic");
 
@@ -77,10 +107,20 @@ void bind_io(py::module_& m) {
       py::arg("trajectory"),
       "Crazyswarm's piecewise-polynomial CSV (Duration, x^0..x^7, y^0.., z^0.., yaw^0..; "
       "m, rad, s): degree at most 7, dimension 3 or 4 (zero yaw for 3)");
-  m.def("parse_crazyflie_csv", &io::parse_crazyflie_csv, py::arg("text"), py::arg("source") = "",
-        "A 4-D (x, y, z, yaw) degree-7 trajectory from Crazyflie CSV text");
-  m.def("read_crazyflie_csv", &io::read_crazyflie_csv, py::arg("path"),
-        py::call_guard<py::gil_scoped_release>());
+  m.def(
+      "parse_crazyflie_csv",
+      [](const std::string& text, const std::string& source) {
+        return reading(
+            [&](std::vector<std::string>* w) { return io::parse_crazyflie_csv(text, source, w); });
+      },
+      py::arg("text"), py::arg("source") = "",
+      "A 4-D (x, y, z, yaw) degree-7 trajectory from Crazyflie CSV text");
+  m.def(
+      "read_crazyflie_csv",
+      [](const path& p) {
+        return reading([&p](std::vector<std::string>* w) { return io::read_crazyflie_csv(p, w); });
+      },
+      py::arg("path"), "Warnings of the reader (a jump in jerk between pieces) are UserWarnings");
   m.def("write_crazyflie_csv", &io::write_crazyflie_csv, py::arg("path"), py::arg("trajectory"),
         py::call_guard<py::gil_scoped_release>(),
         "Atomic; returns the warnings (more pieces than CRAZYFLIE_MAX_PIECES)");
