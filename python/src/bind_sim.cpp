@@ -315,16 +315,29 @@ void bind_sim(py::module_& m) {
                " samples>";
       });
 
-  py::class_<sim::Collision>(m, "Collision")
-      .def_readonly("time", &sim::Collision::time)
-      .def_readonly("a", &sim::Collision::a)
-      .def_readonly("b", &sim::Collision::b)
-      .def_readonly("relative_speed", &sim::Collision::relative_speed, "m/s along the normal");
+  py::class_<sim::Contact>(m, "Contact",
+                           "One contact event: a pair exchanging impulses over consecutive "
+                           "physics steps (docs/simulation.md)")
+      .def_readonly("time", &sim::Contact::time, "s, the first step with an impulse")
+      .def_readonly("end_time", &sim::Contact::end_time, "s, the last step with an impulse")
+      .def_readonly("a", &sim::Contact::a, "agent index, or -1 for the ground")
+      .def_readonly("b", &sim::Contact::b, "agent index (a < b)")
+      .def_readonly("point_W", &sim::Contact::point_W, "m, world frame, first step")
+      .def_readonly("normal_W", &sim::Contact::normal_W, "from a to b, first step")
+      .def_readonly("impulse_W", &sim::Contact::impulse_W, "N s on b over the event")
+      .def_readonly("relative_speed", &sim::Contact::relative_speed,
+                    "m/s, normal closing speed before the first impulse")
+      .def_readonly("steps", &sim::Contact::steps)
+      .def_readonly("points", &sim::Contact::points)
+      .def("__repr__", [](const sim::Contact& c) {
+        return "<flatflight.Contact " + std::to_string(c.a) + "-" + std::to_string(c.b) +
+               " at t=" + std::to_string(c.time) + " s>";
+      });
   py::class_<sim::Result>(m, "SimulationResult")
       .def_property_readonly(
           "logs", [](py::object self) { return logs_of(self.cast<const sim::Result&>(), self); },
           "One Log per agent")
-      .def_readonly("collisions", &sim::Result::collisions)
+      .def_readonly("contacts", &sim::Result::contacts, "contact events in the order they began")
       .def_readonly("final_states", &sim::Result::final_states)
       .def_readonly("diverged", &sim::Result::diverged)
       .def_readonly("divergence_time", &sim::Result::divergence_time)
@@ -516,7 +529,7 @@ void bind_sim(py::module_& m) {
       py::arg("restitution") = 0.5, py::arg("max_position") = 1e4, py::arg("max_speed") = 1e3,
       py::arg("max_body_rate") = 1e4,
       "Simulate agents together (physics at physics_dt, each controller at its rate with a "
-      "zero-order hold, sphere collisions, impulses); divergence stops the run and is reported");
+      "zero-order hold, rigid-body contact between the airframes and with the ground, impulses); divergence stops the run and is reported");
 
   // Monte Carlo.
   py::class_<sim::ConvergenceCriterion>(
