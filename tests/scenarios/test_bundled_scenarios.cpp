@@ -176,11 +176,46 @@ TEST(BundledScenarios, PicoAtTopSpeedInsideItsBasin) {
             vehicle(s, "crazyflie")["metrics"]["saturation_time_s"].get<double>());
 }
 
+// The logged velocities across the first impact against the impulse the contact log reports:
+// b gains impulse / m, a loses as much (momentum conserved), to what thrust and gravity add in
+// one log period (2 ms: under 0.01 m/s).
+TEST(BundledScenarios, CollisionRecoveryBothRecoverAndTheImpulseMatchesTheLogs) {
+  const json s = run_scenario("collision-recovery.yaml", 0);
+  expect_all_passed(s);
+  ASSERT_FALSE(s["contacts"].empty());
+  const json& first = s["contacts"][0];
+  EXPECT_EQ(first["vehicles"], json::array({"a", "b"}));
+  // 2 m/s closing head-on; along the contact normal (tilted by the 1 cm offsets) 1.73 m/s.
+  EXPECT_GT(first["relative_speed"].get<double>(), 1.5);
+  EXPECT_LE(first["relative_speed"].get<double>(), 2.0 + 1e-9);
+  const double t = first["time"].get<double>();
+  const double mass = 0.03;  // the crazyflie preset's (docs/vehicles.md)
+  const auto velocity_change = [&](const std::string& name) {
+    const Csv log = read_csv(fs::path(s["_dir"].get<std::string>()) / ("log-" + name + ".csv"));
+    const int ct = log.col("t"), cv = log.col("vx");
+    std::size_t k = 0;
+    while (k + 1 < log.rows.size() && log.rows[k + 1][ct] < t - 1e-9) ++k;
+    std::vector<double> dv(3);
+    for (int i = 0; i < 3; ++i) dv[i] = log.rows[k + 1][cv + i] - log.rows[k][cv + i];
+    return dv;
+  };
+  const std::vector<double> da = velocity_change("a"), db = velocity_change("b");
+  for (int i = 0; i < 3; ++i) {
+    const double j = first["impulse"][i].get<double>();
+    EXPECT_NEAR(db[i], j / mass, 0.01) << "axis " << i;
+    EXPECT_NEAR(da[i], -j / mass, 0.01) << "axis " << i;
+  }
+  for (const char* v : {"a", "b"}) {
+    check_against_log(s, v);
+    EXPECT_LT(vehicle(s, v)["metrics"]["final_position_error_m"].get<double>(), 0.005);
+  }
+}
+
 TEST(BundledScenarios, BrokenVariantsFailWithAReason) {
   for (const char* file :
        {"broken/aggressive-tracking-slow-motor.yaml", "broken/window-sequenced-narrow.yaml",
         "broken/window-tracked-narrow.yaml", "broken/obstacles-slow-motor.yaml",
-        "broken/pico-beyond-thrust.yaml"}) {
+        "broken/pico-beyond-thrust.yaml", "broken/collision-recovery-hover.yaml"}) {
     SCOPED_TRACE(file);
     std::string output;
     const json s = run_scenario(file, 4, &output);
