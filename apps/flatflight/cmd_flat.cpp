@@ -114,6 +114,14 @@ int cmd_flat(const Arguments& argv) {
     const double t = static_cast<double>(k) / rate;
     const flatness::FlatOutput f =
         polynomial ? flatness::sample_flat_output(*polynomial, t) : reference->at(t);
+    // A non-finite flat output is no singularity of the map (flat_state would call it free
+    // fall): the trajectory's coefficients overflow there, as fly reports.
+    if (!(f.position.allFinite() && f.velocity.allFinite() && f.acceleration.allFinite() &&
+          f.jerk.allFinite() && f.snap.allFinite() && std::isfinite(f.yaw))) {
+      throw InputError("trajectory",
+                       "its coefficients overflow: the position or a derivative up to snap is "
+                       "not finite at t = " + format_number(t) + " s");
+    }
     const flatness::Singularity kind = flatness::flat_state(f, vehicle, s);
     if (kind != flatness::Singularity::kNone) throw flatness::SingularityError(kind, t);
     std::string line = io::format_double(t);

@@ -157,6 +157,22 @@ TEST(CliCriteria, RangesAndCapsAreCheckedBeforeWork) {
   EXPECT_FALSE(fs::exists(dir));
 }
 
+// Class 6: flat calls a trajectory whose evaluation overflows what it is, not "free fall" (the
+// reader refuses the piece; flat checks each sample's flat output as well).
+TEST(CliCriteria, FlatNamesAnOverflowingTrajectory) {
+  const fs::path big = write(
+      "cubic.json",
+      R"({"format": "flatflight-trajectory", "version": 1, "dimension": 3, "degree": 3,)"
+      R"( "durations": [2], "coefficients": [[[0, 0, 0, 1e308]], [[0, 0, 0, 0]], [[1, 0, 0, 0]]]})");
+  const fs::path out = big.parent_path() / "cubic.csv";
+  const auto r = run_cli("flat --trajectory " + big.string() +
+                         " --vehicle crazyflie --rate 10 --out " + out.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("piece 0 overflows double precision"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("free fall"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 // Class 3 and 7: an option where a value belongs, '--' ending the options.
 TEST(CliCriteria, AnOptionIsNotAValueAndDoubleDashEndsOptions) {
   const auto r = run_cli("fly " + kWindow + " --out --format");

@@ -28,6 +28,7 @@
 #include "flatflight/control/geometric.hpp"
 #include "flatflight/control/reference.hpp"
 #include "flatflight/model/dynamics.hpp"
+#include "flatflight/sim/simulator.hpp"
 
 namespace flatflight::sim {
 
@@ -46,8 +47,10 @@ SimdLevel detected_simd_level();
 const char* simd_level_name(SimdLevel level);
 
 struct BatchOptions {
-  double physics_dt = 5e-4;  // s
-  int substeps = 4;          // physics steps per control step (control at 1 / (substeps dt))
+  double physics_dt = kDefaultPhysicsDt;  // s
+  // Physics steps per control step (control at 1 / (substeps dt)): 4 gives the simulator's
+  // default control rate, kDefaultControlRate, at its default step.
+  int substeps = 4;
   int threads = 1;           // threads for step(); 0: std::thread::hardware_concurrency()
   SimdLevel simd = SimdLevel::kAuto;
   // Stagger the arrays so that they do not start a multiple of 4 KiB apart (see

@@ -44,8 +44,8 @@ struct MonteCarloOptions {
   int threads = 0;              // 0: std::thread::hardware_concurrency()
   double max_body_rate = 20.0;  // rad/s, |w(0)| ~ U[0, max]
   double duration = 5.0;        // s
-  double control_rate = 500.0;  // Hz
-  double physics_dt = 5e-4;     // s
+  double control_rate = kDefaultControlRate;  // Hz
+  double physics_dt = kDefaultPhysicsDt;      // s
   ConvergenceCriterion criterion;
   // Divergence: a non-finite state or one beyond these stops the trial (not converged).
   double max_position_error = 1e3;   // m
