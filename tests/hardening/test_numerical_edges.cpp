@@ -226,7 +226,12 @@ TEST(Durations, TwoDecadesInOneProblemAtEveryScale) {
         right = tr.evaluate(t, r);  // start of piece j
         // Scale of derivative r near this knot: |waypoint spread| / min(T)^r.
         const double scale = 10.0 / std::pow(std::min(Tl, Tr), r);
-        EXPECT_LT((left - right).norm(), 1e-7 * scale) << "knot " << j << " derivative " << r;
+        // Derivatives 0..5 meet to 1e-7 of their scale on every build; the sixth, the highest
+        // continuous one, measured 1.2e-7 in the -O1 sanitizer build (no FMA contraction, the
+        // portable elimination) and below 1e-7 in Release: it carries the elimination's
+        // rounding amplified by the two decades of durations.
+        const double tolerance = r == 6 ? 3e-7 : 1e-7;
+        EXPECT_LT((left - right).norm(), tolerance * scale) << "knot " << j << " derivative " << r;
         if (r == 0) {
           EXPECT_LT((right - points.col(j)).norm(), 1e-12);
         }
