@@ -550,7 +550,7 @@ void bind_sim(py::module_& m) {
   py::class_<sim::MonteCarloOptions>(
       m, "MonteCarloOptions",
       "A basin study: trials from hover with uniform attitudes on SO(3) and |omega(0)| ~ U[0, "
-      "max_body_rate]; deterministic for the seed, whatever the thread count")
+      "max_body_rate]; deterministic for options.seed, whatever the thread count")
       .def(py::init([](long trials, std::uint64_t seed, int threads, double max_body_rate,
                        double duration, double control_rate, double physics_dt,
                        const std::optional<sim::ConvergenceCriterion>& criterion) {
@@ -597,7 +597,7 @@ void bind_sim(py::module_& m) {
         d["omega_B"] = w;
         return d;
       },
-      py::arg("options"), "The trials' initial R_WB (n, 3, 3) and omega_B (n, 3), for the seed");
+      py::arg("options"), "The trials' initial R_WB (n, 3, 3) and omega_B (n, 3), drawn from options.seed");
 
   py::class_<TrialOutcomes>(m, "TrialOutcomes", "The outcomes of a basin study, one per trial")
       .def("__len__", [](const TrialOutcomes& t) { return t.outcomes.size(); })

@@ -12,7 +12,7 @@
 // attitude Rz(yaw_T), |w| <= body_rate, |v| <= speed and |p - p_T| <= position.
 //
 // Determinism: trial i draws from its own mt19937_64 seeded from (seed, i) by splitmix64, and
-// trials are independent, so results depend on the seed only, not on the thread count.
+// trials are independent, so results depend on MonteCarloOptions::seed only, not on the thread count.
 #include <cstdint>
 #include <functional>
 #include <vector>
