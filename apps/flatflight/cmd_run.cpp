@@ -4,12 +4,12 @@
 // the exit code: 0 every criterion passed, 3 the run was written but a criterion failed (as
 // fly's 3: outputs written, the run did not meet its limits), 1 bad input or a diverged run
 // (outputs kept up to then), 2 usage.
-#include <unistd.h>
 
-#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <optional>
 #include <string>
 
 #include "args.hpp"
@@ -17,6 +17,7 @@
 #include "flatflight/io/run_files.hpp"
 #include "flatflight/io/scenario_file.hpp"
 #include "flatflight/sim/scenario.hpp"
+#include "progress.hpp"
 #include "report_hooks.hpp"
 
 namespace flatflight::cli {
@@ -33,31 +34,6 @@ std::string g(double v) {
   return buf;
 }
 
-// A bar on stderr when it is a terminal, once the run has taken a second.
-class Progress {
- public:
-  explicit Progress(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO)) {}
-  void operator()(double fraction) {
-    if (!enabled_) return;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    if (elapsed < 1.0 && fraction < 1.0) return;
-    const int width = 40, filled = static_cast<int>(fraction * width);
-    std::fprintf(stderr, "\r[%s%s] %3d%%",
-                 std::string(static_cast<std::size_t>(filled), '#').c_str(),
-                 std::string(static_cast<std::size_t>(width - filled), ' ').c_str(),
-                 static_cast<int>(fraction * 100.0 + 0.5));
-    shown_ = true;
-    if (fraction >= 1.0) std::fprintf(stderr, "\n");
-  }
-  bool shown() const { return shown_; }
-
- private:
-  bool enabled_;
-  bool shown_ = false;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-};
-
 }  // namespace
 
 int cmd_run(const Arguments& argv) {
@@ -68,7 +44,7 @@ int cmd_run(const Arguments& argv) {
                                   "phases, the world, criteria; docs/scenarios.md) and checks "
                                   "its pass criteria. Writes DIR/log-NAME.csv, "
                                   "DIR/summary.json, DIR/world.json and DIR/report.html. Exit 0 "
-                                  "when every criterion passed, 3 when one failed.",
+                                  "when every criterion passed, 4 when one failed.",
                                   kSpecs)
                           .c_str());
     return 0;
@@ -80,9 +56,12 @@ int cmd_run(const Arguments& argv) {
   std::vector<std::string> names = io::run_file_names(scenario);
   names.push_back("report.html");
   io::OutputSet outputs(out_dir, names, {.inputs = {args.positionals()[0]}, .field = "--out"});
-  Progress progress(!args.has("quiet"));
+  std::optional<ProgressBar> progress;
+  if (!args.has("quiet")) progress.emplace("run");
   sim::ScenarioRunOptions options;
-  options.progress = [&progress](double f) { progress(f); };
+  if (progress) {
+    options.progress = [&progress](double f) { progress->update(std::lround(1000.0 * f), 1000); };
+  }
   const sim::ScenarioResult result = sim::run_scenario(scenario, options);
   io::add_run(outputs, scenario, result);
   const int report = add_run_report("run", outputs);
