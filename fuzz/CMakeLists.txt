@@ -13,6 +13,7 @@ set(FLATFLIGHT_FUZZ_TARGETS
   fuzz_samples_csv
   fuzz_min_derivative
   fuzz_vehicle
+  fuzz_scenario_file
   fuzz_args)
 
 foreach(target ${FLATFLIGHT_FUZZ_TARGETS})
@@ -22,6 +23,7 @@ foreach(target ${FLATFLIGHT_FUZZ_TARGETS})
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
+target_link_libraries(fuzz_scenario_file PRIVATE nlohmann_json::nlohmann_json)
 # The CLI's argument parser is not part of the library: compile it in directly.
 target_sources(fuzz_args PRIVATE ${PROJECT_SOURCE_DIR}/apps/flatflight/args.cpp)
 target_include_directories(fuzz_args PRIVATE ${PROJECT_SOURCE_DIR}/apps/flatflight)

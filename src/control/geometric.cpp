@@ -60,7 +60,9 @@ Vector3d attitude_moment(const Matrix3d& J, const GeometricGains& gains,
   const Vector3d e_R = options.error_form == AttitudeErrorForm::kVee
                            ? Vector3d(-math::vee(RtRd))
                            : Vector3d(-math::log_so3(RtRd));
-  const Vector3d w_des_B = RtRd * omega_des;
+  // Without the feed-forward the law is the plain PD one: no w_des in the rate error either
+  // (keeping it there while dropping the moment term below would be half of each).
+  const Vector3d w_des_B = options.feed_forward ? Vector3d(RtRd * omega_des) : Vector3d::Zero();
   const Vector3d e_w = w - w_des_B;
   const Vector3d feedback = gains.attitude.cwiseProduct(e_R) + gains.rate.cwiseProduct(e_w);
   // Gyroscopic term w x J w (docs/math.md; the lecture's "w + I w").
@@ -130,11 +132,13 @@ GeometricOutput GeometricController::evaluate(const model::State& state,
       flatness::body_frame_or_limit(out.force_des, heading, b3, out.R_des, force_tolerance);
   out.free_fall = kind == flatness::Singularity::kFreeFall;
   out.heading_singular = kind == flatness::Singularity::kThrustParallelToHeading;
-  if (ref.has_body_rates) {
+  if (!options_.feed_forward) {
+    // The plain PD attitude law: w_des = w'_des = 0 whatever the reference carries.
+  } else if (ref.has_body_rates) {
     out.omega_des = ref.omega_des;
     out.omega_dot_des = ref.omega_dot_des;
-  } else if (options_.feed_forward && (!f.jerk.isZero(0.0) || !f.snap.isZero(0.0) ||
-                                       f.yaw_rate != 0.0 || f.yaw_acceleration != 0.0)) {
+  } else if (!f.jerk.isZero(0.0) || !f.snap.isZero(0.0) || f.yaw_rate != 0.0 ||
+             f.yaw_acceleration != 0.0) {
     const FeedForwardRates ff = rates_from_flat(f, gravity_, heading, options_.singularity);
     out.omega_des = ff.omega;
     out.omega_dot_des = ff.omega_dot;

@@ -25,7 +25,7 @@ inline int line_of(const YAML::Node& node) {
 
 // What a node holds, for "expected ..., got ..." messages.
 inline std::string node_text(const YAML::Node& node) {
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsScalar()) return quote_token(node.Scalar());  // cut: never echo a huge token
   if (node.IsSequence()) return "a list";
   if (node.IsMap()) return "a mapping";
   return "nothing";

@@ -14,11 +14,11 @@ namespace {
 
 void require_positive(double v, const std::string& field) {
   require_finite(v, field);
-  if (!(v > 0.0)) throw InputError(field, "must be positive, got " + std::to_string(v));
+  if (!(v > 0.0)) throw InputError(field, "must be positive, got " + format_number(v));
 }
 void require_non_negative(double v, const std::string& field) {
   require_finite(v, field);
-  if (v < 0.0) throw InputError(field, "must not be negative, got " + std::to_string(v));
+  if (v < 0.0) throw InputError(field, "must not be negative, got " + format_number(v));
 }
 void require_finite_vector(const Vector3d& v, const std::string& field) {
   for (int i = 0; i < 3; ++i) require_finite(v[i], field);
@@ -65,7 +65,7 @@ void validate(const VehicleParams& p) {
   const Vector3d principal = eig.eigenvalues();
   if (!(principal.minCoeff() > 0.0)) {
     throw InputError("inertia", "must be positive definite (smallest principal moment " +
-                                    std::to_string(principal.minCoeff()) + ")");
+                                    format_number(principal.minCoeff()) + ")");
   }
   if (!p.inertia.inverse().allFinite()) {
     throw InputError("inertia", "is too close to singular: its inverse is not finite");
@@ -75,7 +75,7 @@ void validate(const VehicleParams& p) {
     if (principal[i] > others * (1.0 + 1e-12)) {
       throw InputError("inertia",
                        "principal moments violate the triangle inequality (" +
-                           std::to_string(principal[i]) + " > " + std::to_string(others) +
+                           format_number(principal[i]) + " > " + format_number(others) +
                            "): no rigid body has this inertia");
     }
   }

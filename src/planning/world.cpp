@@ -93,8 +93,8 @@ void validate(const World& world) {
   for (int d = 0; d < 3; ++d) {
     if (!(b.min[d] < b.max[d])) {
       throw InputError("bounds", "min must be below max on every axis (axis " + std::to_string(d) +
-                                     ": " + std::to_string(b.min[d]) +
-                                     " >= " + std::to_string(b.max[d]) + ")");
+                                     ": " + format_number(b.min[d]) +
+                                     " >= " + format_number(b.max[d]) + ")");
     }
   }
   for (std::size_t i = 0; i < world.obstacles.size(); ++i) {
@@ -170,15 +170,15 @@ ObstacleSet::ObstacleSet(const World& world, double clearance, double vehicle_ra
   validate(world);
   if (!std::isfinite(clearance) || !(clearance >= vehicle_radius)) {
     throw InputError("clearance", "must be at least the vehicle's radius " +
-                                      std::to_string(vehicle_radius) + " m (got " +
-                                      std::to_string(clearance) + ")");
+                                      format_number(vehicle_radius) + " m (got " +
+                                      format_number(clearance) + ")");
   }
   clearance_ = clearance;
   bounds_ = world.bounds;
   region_ = {world.bounds.min.array() + vehicle_radius, world.bounds.max.array() - vehicle_radius};
   if ((region_.min.array() >= region_.max.array()).any()) {
     throw InputError("bounds",
-                     "too small for the vehicle's radius " + std::to_string(vehicle_radius) + " m");
+                     "too small for the vehicle's radius " + format_number(vehicle_radius) + " m");
   }
   const double margin = clip_margin(world.bounds, clearance);
   const AlignedBox clip{world.bounds.min.array() - margin, world.bounds.max.array() + margin};

@@ -298,12 +298,12 @@ struct BatchSimulator::Impl {
   void write_reference(std::size_t i, const control::Reference& ref) {
     const BatchVehicle& b = vehicles[static_cast<std::size_t>(member_vehicle[i])];
     const flatness::FlatOutput& f = ref.flat;
-    // The feed-forward rates GeometricController::evaluate takes: the reference's own, else
-    // (with feed-forward on and the reference moving) those of its flat outputs.
+    // The feed-forward rates GeometricController::evaluate takes: none with feed-forward off,
+    // else the reference's own, else (the reference moving) those of its flat outputs.
     Vector3d omega = Vector3d::Zero(), omega_dot = Vector3d::Zero();
-    if (ref.has_body_rates ||
-        (b.options.feed_forward && (!f.jerk.isZero(0.0) || !f.snap.isZero(0.0) ||
-                                    f.yaw_rate != 0.0 || f.yaw_acceleration != 0.0))) {
+    if (b.options.feed_forward &&
+        (ref.has_body_rates || !f.jerk.isZero(0.0) || !f.snap.isZero(0.0) || f.yaw_rate != 0.0 ||
+         f.yaw_acceleration != 0.0)) {
       const control::FeedForwardRates ff =
           control::feed_forward_rates(ref, b.vehicle.gravity(), b.options.singularity);
       omega = ff.omega;

@@ -11,7 +11,7 @@ namespace {
 
 void require_non_negative(double v, const std::string& field) {
   require_finite(v, field);
-  if (v < 0.0) throw InputError(field, "must not be negative, got " + std::to_string(v));
+  if (v < 0.0) throw InputError(field, "must not be negative, got " + format_number(v));
 }
 
 void validate(const AirDrag& d, const std::string& field) {

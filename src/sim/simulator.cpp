@@ -111,7 +111,7 @@ Result simulate(const std::vector<Agent>& agents, const Options& o) {
   const double dt = o.physics_dt;
   if (o.duration / dt > 1e12) {
     throw InputError("duration", "asks for more than 1e12 physics steps of " +
-                                     std::to_string(dt) + " s");
+                                     format_number(dt) + " s");
   }
   const long steps = std::max(1L, std::lround(o.duration / dt));
   // A log period longer than the run logs t = 0 only (and never overflows lround).

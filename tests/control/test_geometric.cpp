@@ -160,6 +160,42 @@ TEST(GeometricController, FullFeedForwardIsExactOnTheReference) {
   }
 }
 
+// Without the feed-forward the attitude law is the plain PD one whatever the reference
+// carries: w_des enters neither the rate error nor the moment, so a reference with the
+// flatness map's body rates gives the same command as its bare flat outputs, and
+// u2 = w x J w - J (K_R e_R + K_w w) by hand.
+TEST(GeometricController, NoFeedForwardDropsTheDesiredRatesEverywhere) {
+  const model::Vehicle v = test_vehicle();
+  GeometricOptions plain;
+  plain.feed_forward = false;
+  plain.attitude_priority = false;
+  const GeometricController ctl(v, {}, plain);
+  for (double t : {0.2, 1.0, 1.7}) {
+    const Reference bare = testing::wobble(t);
+    const flatness::FlatAttitude ra = testing::attitude_of(bare, v.gravity());
+    Reference rich = bare;
+    rich.has_body_rates = true;
+    rich.omega_des = ra.omega_B;
+    rich.omega_dot_des = ra.omega_dot_B;
+    model::State s;
+    s.position = bare.flat.position + Vector3d(0.01, -0.02, 0.03);
+    s.velocity = bare.flat.velocity;
+    s.R_WB = rot_x(0.1) * ra.R_WB;
+    s.omega_B = Vector3d(0.3, -0.2, 0.1);
+    const GeometricOutput a = ctl.evaluate(s, bare), b = ctl.evaluate(s, rich);
+    EXPECT_EQ(a.command.moment_B, b.command.moment_B) << "t=" << t;
+    EXPECT_EQ(a.command.thrust, b.command.thrust);
+    EXPECT_EQ(b.e_omega, s.omega_B);
+    EXPECT_EQ(b.omega_des, Vector3d::Zero());
+    const Matrix3d& J = v.inertia();
+    const GeometricGains g;
+    const Vector3d by_hand =
+        s.omega_B.cross(J * s.omega_B) -
+        J * (g.attitude.cwiseProduct(b.e_R) + g.rate.cwiseProduct(s.omega_B));
+    EXPECT_LT((b.command.moment_B - by_hand).norm(), 1e-12 * by_hand.norm());
+  }
+}
+
 TEST(GeometricController, FreeFallHoldsTheCurrentThrustAxis) {
   const model::Vehicle v = test_vehicle();
   GeometricOptions pure;

@@ -31,6 +31,12 @@ std::string vehicle_error(const VehicleParams& p) {
   return input_error([&] { Vehicle v(p); });
 }
 
+sim::Agent hover_agent() {
+  const Vehicle v = model::preset("crazyflie");
+  const model::State s = model::hover_state(v);
+  return sim::open_loop_agent(v, s, v.hover_rotor_speeds(), 500.0);
+}
+
 TEST(BadVehicle, NaNAndInfinityAnywhere) {
   auto p = crazyflie();
   p.mass = kNaN;
@@ -58,9 +64,26 @@ TEST(BadVehicle, NaNAndInfinityAnywhere) {
 TEST(BadVehicle, ZeroOrNegativeMass) {
   auto p = crazyflie();
   p.mass = 0.0;
-  EXPECT_EQ(vehicle_error(p), "mass: must be positive, got 0.000000");
+  EXPECT_EQ(vehicle_error(p), "mass: must be positive, got 0");
   p.mass = -0.03;
-  EXPECT_EQ(vehicle_error(p), "mass: must be positive, got -0.030000");
+  EXPECT_EQ(vehicle_error(p), "mass: must be positive, got -0.03");
+}
+
+// Numbers in messages follow one rule (format_number, %.6g): a tiny value is never "0.000000".
+TEST(BadVehicle, NumbersInMessagesKeepTheirMagnitude) {
+  auto p = crazyflie();
+  p.mass = -1e-300;
+  EXPECT_EQ(vehicle_error(p), "mass: must be positive, got -1e-300");
+  p = crazyflie();
+  p.inertia = Eigen::Vector3d(1e-100, 1e-100, 3e-100).asDiagonal();
+  EXPECT_EQ(vehicle_error(p),
+            "inertia: principal moments violate the triangle inequality (3e-100 > 2e-100): no "
+            "rigid body has this inertia");
+  std::vector<sim::Agent> agents{hover_agent()};
+  sim::Options o;
+  o.physics_dt = 1e-300;
+  EXPECT_EQ(input_error([&] { sim::simulate(agents, o); }),
+            "duration: asks for more than 1e12 physics steps of 1e-300 s");
 }
 
 TEST(BadVehicle, InertiaNotPositiveDefinite) {
@@ -79,8 +102,8 @@ TEST(BadVehicle, InertiaNotPositiveDefinite) {
   p = crazyflie();
   p.inertia = Eigen::Vector3d(1.0, 1.0, 3.0).asDiagonal();  // 3 > 1 + 1: no rigid body
   EXPECT_EQ(vehicle_error(p),
-            "inertia: principal moments violate the triangle inequality (3.000000 > "
-            "2.000000): no rigid body has this inertia");
+            "inertia: principal moments violate the triangle inequality (3 > 2): no rigid "
+            "body has this inertia");
 }
 
 TEST(BadVehicle, RotorLayoutWithoutFullRank) {
@@ -102,18 +125,12 @@ TEST(BadVehicle, RotorLayoutWithoutFullRank) {
   EXPECT_EQ(vehicle_error(p), "rotors[1].spin: must be +1 or -1");
   p = crazyflie();
   p.rotors[1].max_speed = p.rotors[1].min_speed;
-  EXPECT_EQ(vehicle_error(p), "rotors[1].max_speed: must be positive, got 0.000000");
+  EXPECT_EQ(vehicle_error(p), "rotors[1].max_speed: must be positive, got 0");
 }
 
 TEST(BadVehicle, UnknownPreset) {
   EXPECT_EQ(input_error([] { model::preset("mavic"); }),
             "vehicle: unknown preset 'mavic' (known: crazyflie, hummingbird, plus, pico)");
-}
-
-sim::Agent hover_agent() {
-  const Vehicle v = model::preset("crazyflie");
-  const model::State s = model::hover_state(v);
-  return sim::open_loop_agent(v, s, v.hover_rotor_speeds(), 500.0);
 }
 
 TEST(BadSimulation, NaNOptionsAndSteps) {

@@ -68,7 +68,7 @@ TEST(Vehicle, ValidationNamesTheField) {
   EXPECT_EQ(with([](VehicleParams& p) { p.inertia(2, 2) = -1e-5; }).rfind("inertia |", 0), 0u);
   EXPECT_EQ(with([](VehicleParams& p) { p.rotors.pop_back(); }).rfind("rotors |", 0), 0u);
   EXPECT_EQ(with([](VehicleParams& p) { p.rotors[2].max_speed = -3; }),
-            "rotors[2].max_speed | rotors[2].max_speed: must be positive, got -3.000000");
+            "rotors[2].max_speed | rotors[2].max_speed: must be positive, got -3");
   EXPECT_EQ(with([](VehicleParams& p) { p.rotors[1].spin = 0; }).rfind("rotors[1].spin |", 0), 0u);
   // All rotors on one line: no roll moment, the allocation loses rank.
   const std::string rank = with([](VehicleParams& p) {

@@ -47,7 +47,11 @@ struct GeometricGains {
 
 struct GeometricOptions {
   AttitudeErrorForm error_form = AttitudeErrorForm::kVee;
-  // Lee's full feed-forward (the w_des, w'_des terms); off gives the plain PD attitude law.
+  // Lee's full feed-forward, both places w_des, w'_des enter: the desired rate in the rate
+  // error e_w = w - R^T R_des w_des, and the moment term -J (hat(w) R^T R_des w_des -
+  // R^T R_des w'_des). Off gives the plain PD attitude law (w_des = w'_des = 0, e_w = w),
+  // whatever rates the reference carries; the acceleration feed-forward r''_T in the
+  // position loop stays (it is the trajectory, not the attitude law's feed-forward).
   bool feed_forward = true;
   // Floor on the collective thrust, as a fraction of m g: u1 = max(t . R e3, ratio m g).
   // Past 90 degrees of tilt t . R e3 is negative; rotors cannot reverse, so the mixer clamps

@@ -1,0 +1,50 @@
+# The Nonlinear Control lecture's window manoeuvre, with three controllers pieced together by
+# the sequencer: the trajectory (geometric) controller gathers momentum along the planned
+# approach, the attitude controller holds the passage's roll and thrust through the frame
+# (its constant-attitude parabola), the attitude controller levels the vehicle, and the hover
+# controller recovers. The window's short side, 11.5 cm, is 3 cm more than the vehicle's
+# 8.5 cm height; the airframe's oriented box is checked against the frame's bars at every
+# physics step. window-tracked flies the same window with one controller on one trajectory.
+format: flatflight-scenario
+version: 1
+name: window-sequenced
+description: a window 3 cm taller than the vehicle, threaded by trajectory, attitude and hover control in sequence
+settings: {duration: 9.0, physics_dt: 0.0005, control_rate: 500, log_rate: 500}
+world:
+  windows:
+    gate:
+      centre: [2.0, 0.0, 1.5]
+      normal: [1.0, 0.0, 0.0]
+      long_axis: [0.0, 0.70710678118654752, 0.70710678118654752]
+      long_side: 0.75
+      short_side: 0.115
+      thickness: 0.02
+      frame_width: 0.05
+vehicles:
+  - name: plus
+    preset: plus
+    start: {position: [0.0, 0.0, 1.5]}
+    plan:
+      waypoints: [[0.0, 0.0, 1.5], [4.0, 0.0, 1.5]]
+      window: gate
+      max_acceleration: 2.0
+    phases:
+      - name: momentum
+        controller: {type: geometric, feed_forward: true}
+        target: plan
+        until: {window_crossed: {window: gate, offset: -0.3}}
+      - name: roll through
+        controller: {type: attitude}
+        target: window_passage
+        until: {window_crossed: {window: gate, offset: 0.3}}
+      - name: level
+        controller: {type: attitude}
+        target: {attitude: {roll_deg: 0, pitch_deg: 0, yaw_deg: 0}}
+        until: {attitude_reached: {roll_deg: 0, pitch_deg: 0, yaw_deg: 0, tolerance_deg: 10}}
+      - name: hover
+        controller: {type: hover}
+        target: {hover: {position: [3.0, 0.0, 1.5]}}
+criteria:
+  - {vehicle: plus, metric: min_window_clearance, min: 0.005,
+     name: "the airframe's box keeps 5 mm from the frame"}
+  - {vehicle: plus, metric: recovered, max: 8.0}
