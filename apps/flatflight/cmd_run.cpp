@@ -55,7 +55,7 @@ int cmd_run(const Arguments& argv) {
   // Refuses an output folder that cannot be replaced as a whole before any work.
   std::vector<std::string> names = io::run_file_names(scenario);
   names.push_back("report.html");
-  io::OutputSet outputs(out_dir, names, {.inputs = {args.positionals()[0]}, .field = "--out"});
+  io::OutputSet outputs(out_dir, names, {.inputs = io::run_inputs(scenario), .field = "--out"});
   std::optional<ProgressBar> progress;
   if (!args.has("quiet")) progress.emplace("run");
   sim::ScenarioRunOptions options;

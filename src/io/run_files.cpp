@@ -139,7 +139,8 @@ std::string run_summary_json(const sim::Scenario& sc, const sim::ScenarioResult&
   json contacts = json::array();
   for (const sim::Contact& c : r.simulation.contacts) {
     const auto name = [&](int i) {
-      return i == sim::kGround ? std::string("ground") : sc.vehicles[static_cast<std::size_t>(i)].name;
+      return i == sim::kGround ? std::string("ground")
+                               : sc.vehicles[static_cast<std::size_t>(i)].name;
     };
     const auto vec = [](const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); };
     contacts.push_back({{"time", c.time},
@@ -160,6 +161,7 @@ std::string run_summary_json(const sim::Scenario& sc, const sim::ScenarioResult&
             {"title", sc.name},
             {"description", sc.description},
             {"source", sc.source},
+            {"inputs", sc.inputs},
             {"passed", r.passed},
             {"duration_s", sc.settings.duration},
             {"physics_dt_s", sc.settings.physics_dt},
@@ -188,6 +190,13 @@ std::vector<std::string> run_file_names(const sim::Scenario& sc) {
   return names;
 }
 
+std::vector<std::filesystem::path> run_inputs(const sim::Scenario& sc) {
+  std::vector<std::filesystem::path> inputs;
+  if (!sc.source.empty()) inputs.emplace_back(sc.source);
+  inputs.insert(inputs.end(), sc.inputs.begin(), sc.inputs.end());
+  return inputs;
+}
+
 void add_run(OutputSet& outputs, const sim::Scenario& sc, const sim::ScenarioResult& r) {
   for (std::size_t i = 0; i < r.simulation.logs.size(); ++i) {
     outputs.add_formatted(run_log_name(sc.vehicles[i].name),
@@ -199,7 +208,7 @@ void add_run(OutputSet& outputs, const sim::Scenario& sc, const sim::ScenarioRes
 
 void write_run(const std::filesystem::path& dir, const sim::Scenario& sc,
                const sim::ScenarioResult& r) {
-  OutputSet outputs(dir, run_file_names(sc), {.inputs = {}, .field = "dir"});
+  OutputSet outputs(dir, run_file_names(sc), {.inputs = run_inputs(sc), .field = "dir"});
   add_run(outputs, sc, r);
   outputs.commit();
 }

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -184,6 +185,7 @@ struct Context {
   const std::vector<sim::ScenarioWindow>* windows;
   std::vector<std::string> vehicle_names;
   double control_rate = sim::kDefaultControlRate;
+  std::vector<std::string>* inputs = nullptr;  // the files read, for Scenario::inputs
 };
 
 int window_index(const Map& m, const std::string& key, const Context& c) {
@@ -293,6 +295,8 @@ sim::ReferenceSpec target_from(const YAML::Node& node, const std::string& field,
     r.kind = K::kTrajectory;
     const std::string file = m.word("trajectory");
     const std::filesystem::path p = c.base / file;
+    if (c.inputs && std::find(c.inputs->begin(), c.inputs->end(), p.string()) == c.inputs->end())
+      c.inputs->push_back(p.string());
     try {
       r.trajectory = read_trajectory(p);
     } catch (const InputError& e) {
@@ -368,17 +372,136 @@ sim::PlanSpec plan_from(const Map& m, const Context& c) {
   return p;
 }
 
+sim::AirDrag drag_from(const Map& m) {
+  sim::AirDrag d;
+  d.linear = m.non_negative("linear", 0.0);
+  d.quadratic = m.non_negative("quadratic", 0.0);
+  return d;
+}
+
+// The node a model validation field ("rotors[2].max_speed", "limits.max_tilt") names under
+// `params`, or the deepest one given on the way (the value came from the preset).
+YAML::Node node_for(const YAML::Node& params, const std::string& field) {
+  YAML::Node at = params;
+  std::size_t i = 0;
+  while (i < field.size()) {
+    if (field[i] == '.') ++i;
+    const YAML::Node cur = at;  // const: looking a key up must not add it
+    YAML::Node next;
+    if (field[i] == '[') {
+      const std::size_t close = field.find(']', i);
+      if (close == std::string::npos || !cur.IsSequence()) break;
+      const std::size_t k = std::stoul(field.substr(i + 1, close - i - 1));
+      if (k >= cur.size()) break;
+      next = cur[k];
+      i = close + 1;
+    } else {
+      const std::size_t end = std::min(field.find('.', i), field.find('[', i));
+      const std::string key = field.substr(i, end == std::string::npos ? end : end - i);
+      if (!cur.IsMap() || !cur[key]) break;
+      next = cur[key];
+      i = end == std::string::npos ? field.size() : end;
+    }
+    at = next;
+  }
+  return at;
+}
+
+// vehicles[i].params: every field of model::VehicleParams. Given a preset (`from`), each key
+// replaces the preset's value (and each rotor's keys its rotor's); without one, mass, inertia
+// and the rotors (position, spin, thrust_coefficient, moment_coefficient, max_speed) are
+// required. Ranges are the model's (model::validate), reported at the key's line.
+model::VehicleParams params_from(const Map& m, const model::VehicleParams* from) {
+  model::VehicleParams p = from ? *from : model::VehicleParams{};
+  const bool full = from == nullptr;
+  if (full || m.has("mass")) p.mass = m.number("mass");
+  if (full || m.has("inertia")) {
+    const YAML::Node n = m.required("inertia");
+    const std::string f = m.path("inertia");
+    if (n.IsSequence() && n.size() == 3 && n[0].IsSequence()) {
+      for (int r = 0; r < 3; ++r) {
+        p.inertia.row(r) = m.vector_at<3>(n[r], f + "[" + std::to_string(r) + "]").transpose();
+      }
+    } else if (n.IsSequence() && n.size() == 3) {
+      p.inertia = m.vector_at<3>(n, f).asDiagonal();
+    } else {
+      m.fail(f, "expected [Jxx, Jyy, Jzz] or three rows of three numbers, got " + describe(n), n);
+    }
+  }
+  p.gravity = m.number_or("gravity", p.gravity);
+  p.linear_drag = m.vec3_or("linear_drag", p.linear_drag);
+  p.quadratic_drag = m.vec3_or("quadratic_drag", p.quadratic_drag);
+  for (auto [key, value] :
+       {std::pair{"radius", &p.radius}, std::pair{"tip_to_tip", &p.tip_to_tip},
+        std::pair{"body_height", &p.body_height}, std::pair{"rotor_radius", &p.rotor_radius}}) {
+    *value = m.number_or(key, *value);
+  }
+  if (m.has("limits")) {
+    const Map l = m.map("limits", {"max_speed", "max_body_rate", "max_tilt"});
+    p.limits.max_speed = l.number_or("max_speed", p.limits.max_speed);
+    p.limits.max_body_rate = l.number_or("max_body_rate", p.limits.max_body_rate);
+    p.limits.max_tilt = l.number_or("max_tilt", p.limits.max_tilt);
+  }
+  if (full || m.has("rotors")) {
+    const auto items = list_at(m, "rotors");
+    std::vector<model::Rotor> rotors;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const bool known = from && i < from->rotors.size();
+      model::Rotor r = known ? from->rotors[i] : model::Rotor{};
+      const Map rm(items[i], item(m, "rotors", i), m.source(),
+                   {"position", "spin", "thrust_coefficient", "moment_coefficient", "min_speed",
+                    "max_speed", "motor_time_constant"});
+      if (!known || rm.has("position")) r.position_B = rm.vec3("position");
+      if (!known || rm.has("spin")) {
+        const double spin = rm.number("spin");
+        if (spin != 1.0 && spin != -1.0) rm.fail_key("spin", "must be 1 or -1");
+        r.spin = static_cast<int>(spin);
+      }
+      if (!known || rm.has("thrust_coefficient"))
+        r.thrust_coefficient = rm.number("thrust_coefficient");
+      if (!known || rm.has("moment_coefficient"))
+        r.moment_coefficient = rm.number("moment_coefficient");
+      if (!known || rm.has("max_speed")) r.max_speed = rm.number("max_speed");
+      r.min_speed = rm.number_or("min_speed", r.min_speed);
+      r.motor_time_constant = rm.number_or("motor_time_constant", r.motor_time_constant);
+      rotors.push_back(r);
+    }
+    p.rotors = rotors;
+  }
+  try {
+    model::validate(p);
+  } catch (const InputError& e) {
+    const YAML::Node at = node_for(m.node(), e.field());
+    m.fail(m.path(e.field()), e.message(), at);
+  }
+  return p;
+}
+
 sim::VehicleSpec vehicle_from(const Map& m, const Context& c) {
   sim::VehicleSpec v;
   v.control_rate = c.control_rate;
   v.name = m.word("name");
-  v.preset = m.word("preset");
-  try {
-    v.params = model::preset_params(v.preset);
-  } catch (const InputError& e) {
-    m.fail_key("preset", e.message());
+  if (!m.has("preset") && !m.has("params")) m.fail(m.field(), "give a preset or params", m.node());
+  if (m.has("params") && m.has("overrides"))
+    m.fail_key("overrides", "give either overrides or params (params holds every field)");
+  if (m.has("preset")) {
+    v.preset = m.word("preset");
+    try {
+      v.params = model::preset_params(v.preset);
+    } catch (const InputError& e) {
+      m.fail_key("preset", e.message());
+    }
+  } else if (m.has("scale")) {
+    m.fail_key("scale", "scales a preset; give the scaled params instead");
   }
   if (m.has("scale")) v.params = model::scale_geometrically(v.params, m.positive("scale", 1.0));
+  if (m.has("params")) {
+    v.params = params_from(
+        m.map("params", {"mass", "inertia", "gravity", "rotors", "linear_drag", "quadratic_drag",
+                         "radius", "tip_to_tip", "body_height", "rotor_radius", "limits"}),
+        m.has("preset") ? &v.params : nullptr);
+  }
+  if (m.has("drag")) v.drag = drag_from(m.map("drag", {"linear", "quadratic"}));
   if (m.has("overrides")) {
     const Map o = m.map("overrides", {"mass", "motor_time_constant", "rotor_max_speed",
                                       "body_height", "inertia_diagonal"});
@@ -403,7 +526,7 @@ sim::VehicleSpec vehicle_from(const Map& m, const Context& c) {
     const model::Vehicle checked(v.params);
     v.start = model::hover_state(checked);
   } catch (const InputError& e) {
-    m.fail_key(m.has("overrides") ? "overrides" : "preset", e.what());
+    m.fail_key(m.has("overrides") ? "overrides" : m.has("params") ? "params" : "preset", e.what());
   }
   if (m.has("start")) {
     const Map s = m.map("start", {"position", "velocity", "attitude", "omega", "on_reference"});
@@ -548,14 +671,14 @@ sim::Scenario parse_scenario_yaml(std::string_view text, const std::string& sour
     sc.friction = c.non_negative("friction", sc.friction);
   }
 
-  Context ctx{source, base, &sc.world.windows, {}, control_rate};
+  Context ctx{source, base, &sc.world.windows, {}, control_rate, &sc.inputs};
   const auto items = list_at(m, "vehicles");
   if (items.empty()) m.fail_key("vehicles", "needs at least one vehicle");
   for (std::size_t i = 0; i < items.size(); ++i) {
     const std::string f = item(m, "vehicles", i);
     const Map vm(items[i], f, source,
-                 {"name", "preset", "scale", "overrides", "start", "plan", "controller",
-                  "reference", "phases", "recovery"});
+                 {"name", "preset", "scale", "overrides", "params", "drag", "start", "plan",
+                  "controller", "reference", "phases", "recovery"});
     sim::VehicleSpec parsed = vehicle_from(vm, ctx);
     for (const auto& n : ctx.vehicle_names) {
       if (n == parsed.name) vm.fail_key("name", "'" + n + "' given twice");
@@ -565,8 +688,25 @@ sim::Scenario parse_scenario_yaml(std::string_view text, const std::string& sour
   }
 
   if (m.has("disturbances")) {
-    const Map d = m.map("disturbances", {"impulses"});
-    const auto imps = list_at(d, "impulses");
+    const Map d = m.map("disturbances", {"impulses", "wind"});
+    if (d.has("wind")) {
+      const Map w = d.map("wind", {"velocity", "gusts", "drag"});
+      sc.wind.velocity_W = w.vec3_or("velocity", sc.wind.velocity_W);
+      if (w.has("drag")) sc.wind.drag = drag_from(w.map("drag", {"linear", "quadratic"}));
+      const auto gusts = w.has("gusts") ? list_at(w, "gusts") : std::vector<YAML::Node>{};
+      for (std::size_t i = 0; i < gusts.size(); ++i) {
+        const Map gm(gusts[i], item(w, "gusts", i), source, {"start", "duration", "peak", "hold"});
+        sim::Gust gust;
+        gust.start = gm.non_negative("start", 0.0);
+        gust.duration = gm.number("duration");
+        if (!(gust.duration > 0.0))
+          gm.fail_key("duration", "must be positive, got " + format_double(gust.duration));
+        gust.peak_W = gm.vec3("peak");
+        gust.hold = gm.boolean_or("hold", false);
+        sc.wind.gusts.push_back(gust);
+      }
+    }
+    const auto imps = d.has("impulses") ? list_at(d, "impulses") : std::vector<YAML::Node>{};
     for (std::size_t i = 0; i < imps.size(); ++i) {
       const Map im(imps[i], item(d, "impulses", i), source,
                    {"time", "vehicle", "linear", "angular"});

@@ -439,6 +439,37 @@ void validate(const Scenario& sc) {
     if (imp.agent < 0 || imp.agent >= static_cast<int>(sc.vehicles.size()))
       throw InputError("disturbances.impulses.vehicle", "no such vehicle", sc.source);
   }
+  try {
+    validate(scenario_wind(sc), sc.vehicles.size());
+  } catch (const InputError& e) {
+    // The file's names: disturbances.wind.gusts[i].duration, vehicles[i].drag.linear.
+    std::string field = e.field();
+    const std::string per_vehicle = "wind.vehicle_drag[";
+    const std::size_t close = field.find(']');
+    if (field.rfind(per_vehicle, 0) == 0 && close != std::string::npos) {
+      field = "vehicles[" + field.substr(per_vehicle.size(), close - per_vehicle.size()) +
+              "].drag" + field.substr(close + 1);
+    } else {
+      field = "disturbances." + field;
+    }
+    throw InputError(field, e.message(), sc.source);
+  }
+}
+
+Wind scenario_wind(const Scenario& sc) {
+  Wind wind = sc.wind;
+  bool own = false;
+  for (const VehicleSpec& v : sc.vehicles) own = own || v.drag.has_value();
+  if (own) {
+    wind.vehicle_drag.clear();
+    for (std::size_t i = 0; i < sc.vehicles.size(); ++i) {
+      const AirDrag& fallback = sc.wind.vehicle_drag.size() == sc.vehicles.size()
+                                    ? sc.wind.vehicle_drag[i]
+                                    : sc.wind.drag;
+      wind.vehicle_drag.push_back(sc.vehicles[i].drag.value_or(fallback));
+    }
+  }
+  return wind;
 }
 
 ScenarioResult run_scenario(const Scenario& sc, const ScenarioRunOptions& options) {
@@ -596,6 +627,7 @@ ScenarioResult run_scenario(const Scenario& sc, const ScenarioRunOptions& option
   o.ground.height = sc.world.ground_height;
   o.ground.restitution = sc.world.ground_restitution;
   o.ground.friction = sc.world.ground_friction;
+  o.wind = scenario_wind(sc);
   ScenarioResult result;
   result.simulation = simulate(agents, o);
   if (options.progress) options.progress(1.0);

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -211,11 +212,98 @@ TEST(BundledScenarios, CollisionRecoveryBothRecoverAndTheImpulseMatchesTheLogs) 
   }
 }
 
+// The mean wind's steady offset against the geometric PD law's analytic one, F / (m K_p)
+// (no integral term: m K_p e = F_drag), and at every log sample the logged acceleration
+// (central differences of the logged velocity) against thrust, gravity and the drag law on the
+// air-relative velocity, the wind recomputed here from the 1-cosine formula.
+TEST(BundledScenarios, GustRejectionHoldsTheAnalyticOffsetAndTheDragLaw) {
+  const json s = run_scenario("gust-rejection.yaml", 0);
+  expect_all_passed(s);
+  check_against_log(s, "crazyflie");
+  const Csv log = read_csv(fs::path(s["_dir"].get<std::string>()) / "log-crazyflie.csv");
+  const double m = 0.03, g = 9.81, kp = 16.0;  // the preset's mass, the default K_p
+  const double k1 = 0.01, k2 = 0.005, w = 1.5, peak = 3.0, start = 3.0, duration = 1.0;
+  const int ct = log.col("t"), cx = log.col("x"), cv = log.col("vx"), cq = log.col("qw"),
+            cf = log.col("thrust");
+  ASSERT_GE(cf, 0);
+  // Settled before the gust: 2.8..3.0 s.
+  double x = 0.0, y = 0.0;
+  int n = 0;
+  for (const auto& row : log.rows) {
+    if (row[ct] < 2.8 || row[ct] >= 3.0) continue;
+    x += row[cx];
+    y += std::abs(row[cx + 1]);
+    ++n;
+  }
+  ASSERT_GT(n, 50);
+  const double expected = (k1 + k2 * w) * w / (m * kp);  // 54.7 mm
+  EXPECT_NEAR(x / n, expected, 1e-4);
+  EXPECT_LT(y / n, 1e-9);
+  double worst = 0.0, drag_max = 0.0, gust_push = 0.0;
+  for (std::size_t i = 1; i + 1 < log.rows.size(); ++i) {
+    const auto& r = log.rows[i];
+    const double t = r[ct];
+    const double tau = t - start;
+    const double gust = tau > 0 && tau < duration
+                            ? 0.5 * peak * (1.0 - std::cos(2.0 * M_PI * tau / duration))
+                            : 0.0;
+    const double va[3] = {r[cv] - w, r[cv + 1] - gust, r[cv + 2]};
+    const double speed = std::sqrt(va[0] * va[0] + va[1] * va[1] + va[2] * va[2]);
+    const double qw = r[cq], qx = r[cq + 1], qy = r[cq + 2], qz = r[cq + 3];
+    const double b3[3] = {2 * (qx * qz + qw * qy), 2 * (qy * qz - qw * qx),
+                          1 - 2 * (qx * qx + qy * qy)};
+    const double dt = log.rows[i + 1][ct] - log.rows[i - 1][ct];
+    for (int k = 0; k < 3; ++k) {
+      const double drag = -(k1 + k2 * speed) * va[k] / m;
+      const double predicted = r[cf] * b3[k] / m + drag - (k == 2 ? g : 0.0);
+      const double measured = (log.rows[i + 1][cv + k] - log.rows[i - 1][cv + k]) / dt;
+      worst = std::max(worst, std::abs(measured - predicted));
+      drag_max = std::max(drag_max, std::abs(drag));
+    }
+    gust_push = std::max(gust_push, std::abs(r[cx + 1]));
+  }
+  EXPECT_LT(worst, 1e-3);      // m/s^2 (measured: 6e-5)
+  EXPECT_GT(drag_max, 2.0);    // the check sees the drag: it reaches 2.26 m/s^2 in the gust
+  EXPECT_GT(gust_push, 0.05);  // pushed aside by the gust ...
+  EXPECT_LT(vehicle(s, "crazyflie")["metrics"]["final_position_error_m"].get<double>(),
+            expected + 1e-3);  // ... and back at the windy hover point
+}
+
+// A trajectory file the scenario reads is an input: an output folder holding it is refused
+// before anything is flown, and the summary lists it.
+TEST(BundledScenarios, RunCountsTrajectoryFilesAmongItsInputs) {
+  const fs::path dir = out_dir("inputs");
+  fs::create_directories(dir / "traj");
+  fs::copy_file(fs::path(FLATFLIGHT_SOURCE_DIR) / "tests/data/crazyswarm-traj0.csv",
+                dir / "traj/t.csv");
+  {
+    std::ofstream f(dir / "s.yaml");
+    f << "format: flatflight-scenario\nversion: 1\nsettings: {duration: 0.5}\nvehicles:\n"
+         "  - {name: a, preset: crazyflie, start: {on_reference: true},\n"
+         "     controller: {type: geometric}, reference: {trajectory: traj/t.csv}}\n";
+  }
+  const std::string scenario = (dir / "s.yaml").string();
+  auto r = run_cli("run " + scenario + " --out " + (dir / "traj").string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("error: --out: '" + (dir / "traj").string() + "' holds the input '" +
+                          (dir / "traj/t.csv").string() + "'"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("scenario s:"), std::string::npos) << "refused before flying";
+  EXPECT_TRUE(fs::exists(dir / "traj/t.csv"));
+  r = run_cli("run " + scenario + " --out " + (dir / "run").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const json s = json::parse(slurp(dir / "run/summary.json"));
+  EXPECT_EQ(s["inputs"], json::array({(dir / "traj/t.csv").string()}));
+  fs::remove_all(dir);
+}
+
 TEST(BundledScenarios, BrokenVariantsFailWithAReason) {
   for (const char* file :
        {"broken/aggressive-tracking-slow-motor.yaml", "broken/window-sequenced-narrow.yaml",
         "broken/window-tracked-narrow.yaml", "broken/obstacles-slow-motor.yaml",
-        "broken/pico-beyond-thrust.yaml", "broken/collision-recovery-hover.yaml"}) {
+        "broken/pico-beyond-thrust.yaml", "broken/collision-recovery-hover.yaml",
+        "broken/gust-rejection-beyond-thrust.yaml"}) {
     SCOPED_TRACE(file);
     std::string output;
     const json s = run_scenario(file, 4, &output);

@@ -25,6 +25,9 @@ std::string run_world_json(const sim::Scenario& scenario);
 std::string run_log_name(const std::string& vehicle);
 // The files of a run folder: each vehicle's log, world.json, summary.json.
 std::vector<std::string> run_file_names(const sim::Scenario& scenario);
+// The files the run read: the scenario's source and the files it names (Scenario::inputs),
+// for OutputSetOptions::inputs (an output folder holding one is refused).
+std::vector<std::filesystem::path> run_inputs(const sim::Scenario& scenario);
 
 // Adds the run's files to an output set that declares them (run_file_names), for the caller
 // to commit with whatever else belongs to the run (the report).

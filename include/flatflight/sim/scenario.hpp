@@ -85,8 +85,11 @@ struct PlanSpec {
 
 struct VehicleSpec {
   std::string name;
-  std::string preset;               // for the report's drawing; empty when given in full
-  model::VehicleParams params;      // with overrides applied
+  std::string preset;           // for the report's drawing; empty when given in full
+  model::VehicleParams params;  // with overrides applied
+  // Isotropic air drag (sim/environment.hpp) for this vehicle; none: the scenario's
+  // wind.drag. It acts besides params.linear_drag and quadratic_drag (per body axis).
+  std::optional<AirDrag> drag;
   model::State start;               // rotor speeds at hover unless given
   bool start_on_reference = false;  // start in the reference's state at t = 0 (flatness map)
   std::optional<PlanSpec> plan;
@@ -155,17 +158,28 @@ struct ScenarioSettings {
 
 struct Scenario {
   std::string name, description, source;
+  // The files the scenario read besides `source` (trajectory files), as given to the reader
+  // (relative to the working folder): a run must not write over them.
+  std::vector<std::string> inputs;
   ScenarioSettings settings;
   ScenarioWorld world;
   std::vector<Impulse> impulses;
+  // Mean wind, gusts and the drag for vehicles without their own (VehicleSpec::drag, which
+  // run_scenario puts in wind.vehicle_drag).
+  Wind wind;
   double restitution = 0.5;  // vehicle on vehicle (Newton's e)
   double friction = 0.3;     // vehicle on vehicle (Coulomb's mu)
   std::vector<VehicleSpec> vehicles;
   std::vector<Criterion> criteria;
 };
 
-// Throws InputError naming the field ("vehicles[1].phases[0].until", "criteria[2].vehicle").
+// Throws InputError naming the field ("vehicles[1].phases[0].until", "criteria[2].vehicle",
+// "disturbances.wind.gusts[0].duration", "vehicles[1].drag.linear").
 void validate(const Scenario& scenario);
+
+// The air the run flies in: scenario.wind with each vehicle's own drag (VehicleSpec::drag)
+// in vehicle_drag, the others' from wind.drag.
+Wind scenario_wind(const Scenario& scenario);
 
 // Per vehicle, from the log samples (log_rate) unless stated.
 struct VehicleMetrics {
