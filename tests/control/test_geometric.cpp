@@ -234,5 +234,25 @@ TEST(AttitudeError, RodriguesAndVeeFormsAgreeToFirstOrderAndDifferBeyond) {
   }
 }
 
+// With a yaw error psi on top of a tilt phi (R_des^T R = Rz(psi) Rx(phi)) the vee form's
+// tilt part is sin(phi) cos(psi / 2): worked out by hand from the skew part of
+// Rz(psi) Rx(phi), e_R = 1/2 (sin phi (1 + cos psi), sin psi sin phi, sin psi (1 + cos phi)).
+// Half a turn of yaw error leaves no torque against the tilt (docs/simulation.md, the
+// collision-recovery experiment).
+TEST(AttitudeError, VeeTiltPartFadesWithTheYawErrorAsCosHalfPsi) {
+  const Matrix3d R_des = math::rotation_from_euler_zxy({0.3, 0.1, -0.7});
+  for (double phi : {0.1, 0.6, 1.2}) {
+    for (double psi : {0.0, 1.0, 2.2, 3.0, std::numbers::pi}) {
+      const Matrix3d E =
+          math::exp_so3(psi * Vector3d::UnitZ()) * math::exp_so3(phi * Vector3d::UnitX());
+      const Vector3d e = attitude_error(R_des * E, R_des, AttitudeErrorForm::kVee);
+      const Vector3d hand(std::sin(phi) * (1 + std::cos(psi)), std::sin(psi) * std::sin(phi),
+                          std::sin(psi) * (1 + std::cos(phi)));
+      EXPECT_NEAR((e - 0.5 * hand).norm(), 0.0, 1e-12) << phi << " " << psi;
+      EXPECT_NEAR(e.head<2>().norm(), std::sin(phi) * std::abs(std::cos(psi / 2)), 1e-12);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace flatflight::control
