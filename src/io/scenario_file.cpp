@@ -694,6 +694,8 @@ sim::Scenario parse_scenario_yaml(std::string_view text, const std::string& sour
       sc.wind.velocity_W = w.vec3_or("velocity", sc.wind.velocity_W);
       if (w.has("drag")) sc.wind.drag = drag_from(w.map("drag", {"linear", "quadratic"}));
       const auto gusts = w.has("gusts") ? list_at(w, "gusts") : std::vector<YAML::Node>{};
+      // Each gust is evaluated at every physics step of every vehicle: bounded with the work.
+      if (gusts.size() > 100) w.fail_key("gusts", "at most 100 gusts");
       for (std::size_t i = 0; i < gusts.size(); ++i) {
         const Map gm(gusts[i], item(w, "gusts", i), source, {"start", "duration", "peak", "hold"});
         sim::Gust gust;
