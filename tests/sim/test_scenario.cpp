@@ -170,4 +170,43 @@ TEST(Scenario, BadScenariosNameTheField) {
   EXPECT_THROW(sim::run_scenario(s), InputError);  // bounded before starting
 }
 
+// A mean wind through two kinds of drag: vehicle a's own (VehicleSpec::drag), vehicle b's the
+// scenario's wind.drag. Each settles downwind at the geometric PD law's offset F / (m K_p)
+// (no integral term), F = (linear + quadratic |w|) |w|.
+TEST(Scenario, MeanWindHoldsEachVehicleAtItsDragsAnalyticOffset) {
+  sim::Scenario s = one(hovering("a", Vector3d(0, 0, 1)), 4.0);
+  s.vehicles.push_back(hovering("b", Vector3d(0, 2, 1)));
+  s.vehicles[0].drag = sim::AirDrag{0.01, 0.005};
+  s.wind.velocity_W = Vector3d(0, 1.2, 0);
+  s.wind.drag = sim::AirDrag{0.04, 0.0};
+  const sim::ScenarioResult r = sim::run_scenario(s);
+  ASSERT_FALSE(r.simulation.diverged);
+  const double m = 0.03, kp = 16.0, w = 1.2;
+  const double expected[2] = {(0.01 + 0.005 * w) * w / (m * kp), 0.04 * w / (m * kp)};
+  for (int i = 0; i < 2; ++i) {
+    const sim::Log& log = r.simulation.logs[static_cast<std::size_t>(i)];
+    const Vector3d p = log.samples.back().state.position;
+    EXPECT_NEAR(p.y() - (i == 0 ? 0.0 : 2.0), expected[i], 1e-5) << i;
+    EXPECT_NEAR(p.x(), 0.0, 1e-9);
+  }
+  EXPECT_GT(expected[1], 1.5 * expected[0]);  // the two drags differ measurably
+
+  sim::Scenario bad = s;
+  bad.vehicles[1].drag = sim::AirDrag{-1.0, 0.0};
+  try {
+    sim::run_scenario(bad);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "vehicles[1].drag.linear");
+  }
+  bad = s;
+  bad.wind.gusts.push_back({1.0, 0.0, Vector3d(1, 0, 0), false});
+  try {
+    sim::run_scenario(bad);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "disturbances.wind.gusts[0].duration");
+  }
+}
+
 }  // namespace
