@@ -174,6 +174,29 @@ std::string run_summary_json(const sim::Scenario& sc, const sim::ScenarioResult&
             {"contacts", contacts}};
   if (r.simulation.diverged) s["message"] = r.simulation.message;
   if (!r.failure.empty()) s["failure"] = r.failure;
+  // The air flown in, with each vehicle's drag against it (none: calm, no drag).
+  const sim::Wind wind = sim::scenario_wind(sc);
+  bool drag = false;
+  for (std::size_t i = 0; i < sc.vehicles.size(); ++i) {
+    const sim::AirDrag& d = sim::air_drag(wind, i);
+    drag = drag || d.linear != 0.0 || d.quadratic != 0.0;
+  }
+  if (!wind.calm() || drag) {
+    const auto vec = [](const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); };
+    json gusts = json::array();
+    for (const sim::Gust& g : wind.gusts) {
+      gusts.push_back({{"start_s", g.start},
+                       {"duration_s", g.duration},
+                       {"peak_mps", vec(g.peak_W)},
+                       {"hold", g.hold}});
+    }
+    json drags = json::object();
+    for (std::size_t i = 0; i < sc.vehicles.size(); ++i) {
+      const sim::AirDrag& d = sim::air_drag(wind, i);
+      drags[sc.vehicles[i].name] = {{"linear", d.linear}, {"quadratic", d.quadratic}};
+    }
+    s["wind"] = {{"velocity_mps", vec(wind.velocity_W)}, {"gusts", gusts}, {"drag", drags}};
+  }
   return json_text(s, "summary.json");
 }
 

@@ -265,6 +265,10 @@ TEST(BundledScenarios, GustRejectionHoldsTheAnalyticOffsetAndTheDragLaw) {
   EXPECT_LT(worst, 1e-3);      // m/s^2 (measured: 6e-5)
   EXPECT_GT(drag_max, 2.0);    // the check sees the drag: it reaches 2.26 m/s^2 in the gust
   EXPECT_GT(gust_push, 0.05);  // pushed aside by the gust ...
+  // The summary states the air flown in.
+  EXPECT_EQ(s["wind"]["velocity_mps"], json::array({1.5, 0.0, 0.0}));
+  EXPECT_EQ(s["wind"]["gusts"][0]["peak_mps"], json::array({0.0, 3.0, 0.0}));
+  EXPECT_EQ(s["wind"]["drag"]["crazyflie"]["quadratic"].get<double>(), 0.005);
   EXPECT_LT(vehicle(s, "crazyflie")["metrics"]["final_position_error_m"].get<double>(),
             expected + 1e-3);  // ... and back at the windy hover point
 }
