@@ -14,6 +14,7 @@ set(FLATFLIGHT_FUZZ_TARGETS
   fuzz_min_derivative
   fuzz_vehicle
   fuzz_scenario_file
+  fuzz_fly
   fuzz_args)
 
 foreach(target ${FLATFLIGHT_FUZZ_TARGETS})
@@ -24,6 +25,7 @@ foreach(target ${FLATFLIGHT_FUZZ_TARGETS})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endforeach()
 target_link_libraries(fuzz_scenario_file PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(fuzz_fly PRIVATE nlohmann_json::nlohmann_json)
 # The CLI's argument parser is not part of the library: compile it in directly.
 target_sources(fuzz_args PRIVATE ${PROJECT_SOURCE_DIR}/apps/flatflight/args.cpp)
 target_include_directories(fuzz_args PRIVATE ${PROJECT_SOURCE_DIR}/apps/flatflight)

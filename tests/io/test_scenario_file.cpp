@@ -280,7 +280,7 @@ TEST(ScenarioFile, BadParamsNameFileLineAndKey) {
     return t;
   };
   EXPECT_EQ(with(set("max_speed", "-1", 2)),
-            "s.yaml:18: vehicles[0].params.rotors[1].max_speed: must be positive, got -1.000000");
+            "s.yaml:18: vehicles[0].params.rotors[1].max_speed: must be positive, got -1");
   EXPECT_EQ(with(set("mass", "0")).substr(0, 38), "s.yaml:6: vehicles[0].params.mass: mus")
       << with(set("mass", "0"));
   EXPECT_EQ(with(set("spin", "2", 2)),
