@@ -16,6 +16,7 @@
 #include "flatflight/control/geometric.hpp"
 #include "flatflight/control/hover.hpp"
 #include "flatflight/control/motor_lag.hpp"
+#include "flatflight/control/planar.hpp"
 #include "flatflight/control/reference.hpp"
 #include "flatflight/control/sequencer.hpp"
 #include "flatflight/error.hpp"
