@@ -6,6 +6,7 @@
 #include <map>
 #include <numbers>
 #include <set>
+#include <utility>
 
 #include "csv_text.hpp"
 #include "flatflight/error.hpp"
@@ -372,6 +373,8 @@ sim::VehicleSpec vehicle_from(const Map& m, const Context& c) {
   sim::VehicleSpec v;
   v.control_rate = c.control_rate;
   v.name = m.word("name");
+  using VM = sim::VehicleModel;
+  v.model = m.choice<VM>("model", {{"3d", VM::k3d}, {"planar", VM::kPlanar}}, VM::k3d);
   v.preset = m.word("preset");
   try {
     v.params = model::preset_params(v.preset);
@@ -465,6 +468,40 @@ sim::VehicleSpec vehicle_from(const Map& m, const Context& c) {
   return v;
 }
 
+// The line of the node a validation error names ("vehicles[1].start.position"): the deepest
+// node of the path that the file has.
+int line_of_field(const YAML::Node& root, const std::string& field) {
+  // reset(), not operator=: a yaml-cpp Node assigned to rewrites the tree it refers into.
+  YAML::Node node;
+  node.reset(root);
+  int line = line_of(root);
+  std::size_t i = 0;
+  while (i < field.size()) {
+    const std::size_t end = field.find_first_of(".[", i);
+    const std::string key = field.substr(i, end == std::string::npos ? end : end - i);
+    if (!key.empty()) {
+      if (!node.IsMap()) break;
+      const YAML::Node child = std::as_const(node)[key];
+      if (!child) break;
+      node.reset(child);
+      line = line_of(node);
+    }
+    if (end == std::string::npos) break;
+    i = end + 1;
+    if (field[end] == '[') {
+      const std::size_t close = field.find(']', i);
+      if (close == std::string::npos || !node.IsSequence()) break;
+      const std::size_t index = std::stoul(field.substr(i, close - i));
+      if (index >= node.size()) break;
+      node.reset(std::as_const(node)[index]);
+      line = line_of(node);
+      i = close + 1;
+      if (i < field.size() && field[i] == '.') ++i;
+    }
+  }
+  return line;
+}
+
 int vehicle_index(const Map& m, const std::string& key, const Context& c) {
   const std::string name = m.word(key);
   for (std::size_t i = 0; i < c.vehicle_names.size(); ++i) {
@@ -554,7 +591,7 @@ sim::Scenario parse_scenario_yaml(std::string_view text, const std::string& sour
   for (std::size_t i = 0; i < items.size(); ++i) {
     const std::string f = item(m, "vehicles", i);
     const Map vm(items[i], f, source,
-                 {"name", "preset", "scale", "overrides", "start", "plan", "controller",
+                 {"name", "model", "preset", "scale", "overrides", "start", "plan", "controller",
                   "reference", "phases", "recovery"});
     sim::VehicleSpec parsed = vehicle_from(vm, ctx);
     for (const auto& n : ctx.vehicle_names) {
@@ -610,7 +647,7 @@ sim::Scenario parse_scenario_yaml(std::string_view text, const std::string& sour
   try {
     sim::validate(sc);
   } catch (const InputError& e) {
-    throw InputError(e.field(), e.message(), source, line_of(root));
+    throw InputError(e.field(), e.message(), source, line_of_field(root, e.field()));
   }
   return sc;
 }

@@ -15,6 +15,7 @@
 #include "flatflight/flatness/flatness_map.hpp"
 #include "flatflight/math/so3.hpp"
 #include "flatflight/planning/geometry.hpp"
+#include "planar_flight.hpp"
 
 namespace flatflight::sim {
 namespace {
@@ -314,7 +315,8 @@ VehicleMetrics measure(const Log& log, const VehicleRun& run, double log_period)
     m.max_body_rate = std::max(m.max_body_rate, s.state.omega_B.norm());
     m.max_speed = std::max(m.max_speed, s.state.velocity.norm());
     bool saturated = false;
-    for (int r = 0; r < v.rotor_count(); ++r) {
+    // A planar vehicle logs its two rotors, whose speed range is its preset's (all alike).
+    for (int r = 0; r < static_cast<int>(s.rotor_setpoints.size()); ++r) {
       const double w = s.rotor_setpoints[r];
       const double span = v.rotor(r).max_speed - v.rotor(r).min_speed;
       if (w >= v.rotor(r).max_speed - 1e-9 * span ||
@@ -439,6 +441,7 @@ void validate(const Scenario& sc) {
     if (imp.agent < 0 || imp.agent >= static_cast<int>(sc.vehicles.size()))
       throw InputError("disturbances.impulses.vehicle", "no such vehicle", sc.source);
   }
+  detail::validate_planar(sc);
 }
 
 ScenarioResult run_scenario(const Scenario& sc, const ScenarioRunOptions& options) {
@@ -597,7 +600,17 @@ ScenarioResult run_scenario(const Scenario& sc, const ScenarioRunOptions& option
   o.ground.restitution = sc.world.ground_restitution;
   o.ground.friction = sc.world.ground_friction;
   ScenarioResult result;
-  result.simulation = simulate(agents, o);
+  if (detail::is_planar(sc)) {
+    // Planar vehicles fly their own loop (sim/planar_flight.cpp), logged in the same columns.
+    std::vector<const planning::Plan*> plans;
+    for (const auto& run : runs) plans.push_back(run->plan ? &*run->plan : nullptr);
+    std::vector<double> min_altitude;
+    result.simulation =
+        detail::fly_planar(sc, plans, diagnostic_names(), options.progress, min_altitude);
+    for (std::size_t i = 0; i < runs.size(); ++i) runs[i]->min_altitude = min_altitude[i];
+  } else {
+    result.simulation = simulate(agents, o);
+  }
   if (options.progress) options.progress(1.0);
 
   const double log_period = 1.0 / sc.settings.log_rate;

@@ -211,11 +211,37 @@ TEST(BundledScenarios, CollisionRecoveryBothRecoverAndTheImpulseMatchesTheLogs) 
   }
 }
 
+// The planar course: the y-z quadrotor far from hover under its geometric controller; its log
+// stays in the plane (x = 0, a roll about x), has two rotors, and the hover law loses it.
+TEST(BundledScenarios, PlanarGeometricPassesHoverFails) {
+  const json s = run_scenario("planar.yaml", 0);
+  expect_all_passed(s);
+  check_against_log(s, "geometric");
+  check_against_log(s, "hover");
+  const json& g = vehicle(s, "geometric")["metrics"];
+  EXPECT_GE(g["max_speed_mps"].get<double>(), 7.0);
+  EXPECT_GE(g["max_tilt_rad"].get<double>(), 60.0 * M_PI / 180.0);
+  EXPECT_LE(g["rms_position_error_m"].get<double>(), 0.04);
+  EXPECT_EQ(g["saturation_time_s"].get<double>(), 0.0);
+  EXPECT_GE(vehicle(s, "hover")["metrics"]["rms_position_error_m"].get<double>(), 1.0);
+  const Csv log = read_csv(fs::path(s["_dir"].get<std::string>()) / "log-geometric.csv");
+  const int x = log.col("x"), qw = log.col("qw"), wx = log.col("wx");
+  EXPECT_GE(log.col("w2"), 0);
+  EXPECT_LT(log.col("w3"), 0);
+  for (const auto& row : log.rows) {
+    ASSERT_EQ(row[x], 0.0);
+    ASSERT_EQ(row[qw + 2], 0.0);  // qy, qz: a roll about x
+    ASSERT_EQ(row[qw + 3], 0.0);
+    ASSERT_EQ(row[wx + 1], 0.0);
+  }
+}
+
 TEST(BundledScenarios, BrokenVariantsFailWithAReason) {
   for (const char* file :
        {"broken/aggressive-tracking-slow-motor.yaml", "broken/window-sequenced-narrow.yaml",
         "broken/window-tracked-narrow.yaml", "broken/obstacles-slow-motor.yaml",
-        "broken/pico-beyond-thrust.yaml", "broken/collision-recovery-hover.yaml"}) {
+        "broken/pico-beyond-thrust.yaml", "broken/collision-recovery-hover.yaml",
+        "broken/planar-slow-motor.yaml"}) {
     SCOPED_TRACE(file);
     std::string output;
     const json s = run_scenario(file, 4, &output);

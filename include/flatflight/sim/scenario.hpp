@@ -83,8 +83,13 @@ struct PlanSpec {
   planning::PlannerOptions options;
 };
 
+// A vehicle's dynamics: the 3D model, or the planar (y-z) one (model/planar.hpp) under the
+// planar controllers (control/planar.hpp), derived from the preset (model::planar_vehicle).
+enum class VehicleModel { k3d, kPlanar };
+
 struct VehicleSpec {
   std::string name;
+  VehicleModel model = VehicleModel::k3d;
   std::string preset;               // for the report's drawing; empty when given in full
   model::VehicleParams params;      // with overrides applied
   model::State start;               // rotor speeds at hover unless given
