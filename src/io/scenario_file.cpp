@@ -490,8 +490,11 @@ int line_of_field(const YAML::Node& root, const std::string& field) {
     i = end + 1;
     if (field[end] == '[') {
       const std::size_t close = field.find(']', i);
-      if (close == std::string::npos || !node.IsSequence()) break;
-      const std::size_t index = std::stoul(field.substr(i, close - i));
+      const std::string digits = field.substr(i, close == std::string::npos ? 0 : close - i);
+      if (digits.empty() || digits.size() > 9 || !node.IsSequence() ||
+          digits.find_first_not_of("0123456789") != std::string::npos)
+        break;
+      const std::size_t index = std::stoul(digits);
       if (index >= node.size()) break;
       node.reset(std::as_const(node)[index]);
       line = line_of(node);

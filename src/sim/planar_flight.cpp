@@ -211,7 +211,11 @@ Result fly_planar(const Scenario& sc, const std::vector<const planning::Plan*>& 
                   const std::function<void(double)>& progress, std::vector<double>& min_altitude) {
   const double dt = sc.settings.physics_dt;
   const long steps = std::max(1L, std::lround(sc.settings.duration / dt));
-  const long log_every = std::max(1L, std::lround(1.0 / (sc.settings.log_rate * dt)));
+  // As sim::simulate: a log period longer than the run logs t = 0 only.
+  const double log_period_steps = 1.0 / (sc.settings.log_rate * dt);
+  const long log_every = log_period_steps > static_cast<double>(steps)
+                             ? steps + 1
+                             : std::max(1L, std::lround(log_period_steps));
   // The divergence bounds of the 3D simulator's defaults (sim::Options).
   const Options bounds;
   Result result;

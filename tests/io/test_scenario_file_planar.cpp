@@ -80,4 +80,13 @@ TEST(ScenarioFilePlanar, WhatAPlanarVehicleCannotUse) {
   EXPECT_EQ(error_of(pushed), "p.yaml:13: disturbances.impulses: planar vehicles take no impulses");
 }
 
+// Errors found after reading (sim::validate) name the line of the key they are about.
+TEST(ScenarioFileValidation, ErrorsNameTheKeysLine) {
+  const std::string t = replaced(kPlanar, "world: {ground: false}",
+                                 "world: {ground: false}\nsettings:\n  duration: 1\n"
+                                 "  physics_dt: 2");
+  EXPECT_EQ(error_of(t),
+            "p.yaml:6: settings.physics_dt: must be positive and at most the duration");
+}
+
 }  // namespace
