@@ -1,18 +1,12 @@
 #include "flatflight/control/hover.hpp"
 
 #include <cmath>
-#include <numbers>
 
 #include "flatflight/math/so3.hpp"
 
 namespace flatflight::control {
 
-namespace {
-double wrap_angle(double a) {
-  a = std::remainder(a, 2.0 * std::numbers::pi);
-  return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
-}
-}  // namespace
+using math::wrap_angle;
 
 HoverController::HoverController(const model::Vehicle& vehicle, const HoverGains& gains)
     : mass_(vehicle.mass()),

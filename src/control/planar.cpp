@@ -1,14 +1,12 @@
 #include "flatflight/control/planar.hpp"
 
 #include <cmath>
-#include <numbers>
+
+#include "flatflight/math/so3.hpp"
 
 namespace flatflight::control {
 
-double wrap_angle(double a) {
-  a = std::remainder(a, 2.0 * std::numbers::pi);
-  return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
-}
+using math::wrap_angle;
 
 PlanarGeometricController::PlanarGeometricController(const model::PlanarVehicle& vehicle,
                                                      const PlanarGains& gains,

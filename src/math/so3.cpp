@@ -124,4 +124,9 @@ Matrix3d random_rotation(std::mt19937_64& gen) {
   return q.normalized().toRotationMatrix();
 }
 
+double wrap_angle(double a) {
+  a = std::remainder(a, 2.0 * std::numbers::pi);
+  return a <= -std::numbers::pi ? a + 2.0 * std::numbers::pi : a;
+}
+
 }  // namespace flatflight::math

@@ -11,6 +11,7 @@
 
 #include "flatflight/control/planar.hpp"
 #include "flatflight/flatness/planar.hpp"
+#include "flatflight/math/so3.hpp"
 #include "flatflight/model/presets.hpp"
 
 namespace flatflight::control {
@@ -58,7 +59,8 @@ Tracking fly(const Controller& c, double dt, bool continuous = false) {
     const flatness::PlanarFlatState f = flatness::planar_flat_state(r.flat, p);
     out.max_position_error =
         std::max(out.max_position_error, std::hypot(s.y - f.state.y, s.z - f.state.z));
-    out.max_phi_error = std::max(out.max_phi_error, std::abs(wrap_angle(s.phi - f.state.phi)));
+    out.max_phi_error =
+        std::max(out.max_phi_error, std::abs(math::wrap_angle(s.phi - f.state.phi)));
     out.max_rate_error = std::max(out.max_rate_error, std::abs(s.phi_dot - f.state.phi_dot));
     out.max_roll = std::max(out.max_roll, std::abs(s.phi));
     if (!continuous) {
@@ -174,7 +176,7 @@ TEST(PlanarGeometric, WrapsTheAttitudeError) {
   s.phi = 2.0 * std::numbers::pi + 0.1;  // one turn and 0.1 rad
   const PlanarGeometricOutput o = c.evaluate(s, PlanarReference::hover(0.0, 0.0));
   EXPECT_NEAR(o.attitude_error, 0.1, 1e-12);
-  EXPECT_NEAR(wrap_angle(-std::numbers::pi), std::numbers::pi, 1e-15);
+  EXPECT_NEAR(math::wrap_angle(-std::numbers::pi), std::numbers::pi, 1e-15);
 }
 
 // Attitude priority: at full thrust the moment still fits.

@@ -47,9 +47,6 @@ struct PlanarControllerOptions {
   bool attitude_priority = true;  // model::planar_thrust_for_moment
 };
 
-// Angle wrapped into (-pi, pi].
-double wrap_angle(double angle);
-
 // Everything one evaluation of the geometric law computes.
 struct PlanarGeometricOutput {
   model::PlanarInput input;

@@ -65,4 +65,7 @@ Matrix3d rotation_from_quaternion_wxyz(const Vector4d& q_wxyz);
 // A rotation drawn uniformly (Haar measure) on SO(3) [Shoemake 1992].
 Matrix3d random_rotation(std::mt19937_64& gen);
 
+// An angle wrapped into (-pi, pi].
+double wrap_angle(double angle);
+
 }  // namespace flatflight::math
