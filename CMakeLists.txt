@@ -78,11 +78,16 @@ endif()
 
 include(cmake/report.cmake)  # the report's bundle, embedded into the library
 
+if(FLATFLIGHT_BUILD_APPS OR FLATFLIGHT_FUZZ)
+  # The command line's parser (header-only; Debian's libcli11-dev).
+  find_package(CLI11 2.1 CONFIG REQUIRED)
+endif()
 if(FLATFLIGHT_BUILD_APPS)
   file(GLOB FLATFLIGHT_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/flatflight/*.cpp)
   add_executable(flatflight_cli ${FLATFLIGHT_APP_SOURCES})
   set_target_properties(flatflight_cli PROPERTIES OUTPUT_NAME flatflight)
-  target_link_libraries(flatflight_cli PRIVATE flatflight yaml-cpp nlohmann_json::nlohmann_json)
+  target_link_libraries(flatflight_cli PRIVATE flatflight yaml-cpp nlohmann_json::nlohmann_json
+    CLI11::CLI11)
   target_compile_options(flatflight_cli PRIVATE ${FLATFLIGHT_WARNINGS})
   target_compile_definitions(flatflight_cli PRIVATE FLATFLIGHT_VERSION="${PROJECT_VERSION}")
   install(TARGETS flatflight_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

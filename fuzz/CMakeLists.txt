@@ -25,5 +25,6 @@ endforeach()
 # The CLI's argument parser is not part of the library: compile it in directly.
 target_sources(fuzz_args PRIVATE ${PROJECT_SOURCE_DIR}/apps/flatflight/args.cpp)
 target_include_directories(fuzz_args PRIVATE ${PROJECT_SOURCE_DIR}/apps/flatflight)
+target_link_libraries(fuzz_args PRIVATE CLI11::CLI11)
 
 add_custom_target(fuzz_all DEPENDS ${FLATFLIGHT_FUZZ_TARGETS})

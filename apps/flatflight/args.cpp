@@ -1,11 +1,14 @@
 #include "args.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <optional>
 #include <sstream>
+#include <utility>
 
 #include "flatflight/error.hpp"
 
@@ -29,13 +32,35 @@ double parse_number(const std::string& text, const std::string& what) {
   return v;
 }
 
-double in_range(const Args& args, const std::string& name, double lo, double hi, double fallback) {
-  const double v = args.number_or(name, fallback);
-  if (v < lo || v > hi) {
-    throw UsageError("--" + name + ": must be in [" + format_number(lo) + ", " + format_number(hi) +
-                     "], got " + format_number(v));
+long parse_integer(const std::string& text, const std::string& what) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(text.c_str(), &end, 10);
+  // Decimal digits only (strtol would skip leading blanks).
+  const bool digits = !text.empty() && text.find_first_not_of("0123456789+-") == std::string::npos;
+  if (!digits || end != text.c_str() + text.size() || errno == ERANGE) {
+    throw UsageError(what + ": expected an integer, got " + quote_token(text));
   }
   return v;
+}
+
+std::vector<double> parse_numbers(const std::string& text, const std::string& what, int count) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  int index = 0;
+  while (std::getline(ss, item, ',')) {
+    out.push_back(parse_number(item, what + " item " + std::to_string(++index)));
+  }
+  if (!text.empty() && text.back() == ',') {
+    throw UsageError(what + ": trailing comma in " + quote_token(text));
+  }
+  if (out.empty()) throw UsageError(what + ": expected a comma-separated list of numbers");
+  if (count >= 0 && static_cast<int>(out.size()) != count) {
+    throw UsageError(what + ": expected " + std::to_string(count) + " numbers, got " +
+                     std::to_string(out.size()));
+  }
+  return out;
 }
 
 void with_option_names(const std::map<std::string, std::string>& options,
@@ -92,109 +117,252 @@ void write_stdout(const std::string& text) {
   }
 }
 
-Args::Args(const std::vector<std::string>& argv, const std::vector<OptionSpec>& specs) {
+namespace {
+
+// An option's name as CLI11 knows it: "--name".
+std::string long_name(const std::string& name) {
+  return "--" + name;
+}
+
+// A token echoed in a message, cut to 40 bytes (quoted only when cut).
+std::string cut(const std::string& token) {
+  return token.size() <= 40 ? token : quote_token(token);
+}
+
+bool takes_value(const CLI::Option* opt) {
+  return opt->get_expected_max() > 0;
+}
+
+}  // namespace
+
+bool Range::contains(double v) const {
+  const bool above = lo_open ? v > lo : v >= lo;
+  const bool below = hi_open ? v < hi : v <= hi;
+  return above && below;
+}
+
+std::string Range::text() const {
+  if (!words.empty()) return words;
+  const bool no_lo = std::isinf(lo), no_hi = std::isinf(hi);
+  if (no_lo && no_hi) return "finite";
+  if (no_hi) return (lo_open ? "> " : ">= ") + format_number(lo);
+  if (no_lo) return (hi_open ? "< " : "<= ") + format_number(hi);
+  return (lo_open ? "(" : "[") + format_number(lo) + ", " + format_number(hi) +
+         (hi_open ? ")" : "]");
+}
+
+void Range::check(double v, const std::string& option) const {
+  if (library || contains(v)) return;
+  if (lo == 0.0 && lo_open && std::isinf(hi)) throw UsageError(option + ": must be positive");
+  if (std::isinf(hi) && !lo_open) {
+    throw UsageError(option + ": must be at least " + format_number(lo) + ", got " +
+                     format_number(v));
+  }
+  throw UsageError(option + ": must be " + (std::isinf(hi) ? "" : "in ") + text() + ", got " +
+                   format_number(v));
+}
+
+Command::Command(std::string name, std::string summary, std::string positionals)
+    : name_(std::move(name)),
+      summary_(std::move(summary)),
+      positionals_usage_(std::move(positionals)),
+      app_(std::make_unique<CLI::App>(summary_, "flatflight " + name_)) {
+  app_->set_help_flag("-h,--help", "show this help");
+  // Unknown options are collected and refused here (refuse_extras), before a missing required
+  // option: the first mistake on the line is the one reported.
+  app_->allow_extras();
+  app_->add_option("positionals", positionals_, "positional arguments");
+}
+
+CLI::Option* Command::value_option(const std::string& name, const std::string& meta,
+                                   const std::string& help, const std::string& range,
+                                   std::function<void(const std::string&)> convert) {
+  CLI::Option* opt = app_->add_option(long_name(name), raw_.emplace_back(), help);
+  opt->type_name(meta);
+  conversions_.push_back({opt, std::move(convert)});
+  ranges_[opt] = range;
+  return opt;
+}
+
+CLI::Option* Command::text(const std::string& name, std::string& value, const std::string& meta,
+                           const std::string& help) {
+  CLI::Option* opt =
+      value_option(name, meta, help, "", [&value](const std::string& text) { value = text; });
+  if (!value.empty()) opt->default_str(value);
+  return opt;
+}
+
+CLI::Option* Command::number(const std::string& name, double& value, const std::string& meta,
+                             const std::string& help, Range range) {
+  const std::string option = long_name(name);
+  CLI::Option* opt =
+      value_option(name, meta, help, range.text(), [&value, option, range](const std::string& t) {
+        value = parse_number(t, option);
+        range.check(value, option);
+      });
+  opt->default_str(format_number(value));
+  return opt;
+}
+
+CLI::Option* Command::integer(const std::string& name, long& value, const std::string& meta,
+                              const std::string& help, Range range) {
+  const std::string option = long_name(name);
+  CLI::Option* opt =
+      value_option(name, meta, help, range.text(), [&value, option, range](const std::string& t) {
+        value = parse_integer(t, option);
+        range.check(static_cast<double>(value), option);
+      });
+  opt->default_str(std::to_string(value));
+  return opt;
+}
+
+CLI::Option* Command::numbers(const std::string& name, std::vector<double>& value, int count,
+                              const std::string& meta, const std::string& help, Range range) {
+  const std::string option = long_name(name);
+  CLI::Option* opt = value_option(
+      name, meta, help, range.text(), [&value, option, range, count](const std::string& t) {
+        value = parse_numbers(t, option, count);
+        for (std::size_t i = 0; i < value.size(); ++i) {
+          range.check(value[i], option + " item " + std::to_string(i + 1));
+        }
+      });
+  std::string shown;
+  for (double v : value) shown += (shown.empty() ? "" : ",") + format_number(v);
+  if (!shown.empty()) opt->default_str(shown);
+  return opt;
+}
+
+CLI::Option* Command::flag(const std::string& name, bool& value, const std::string& help) {
+  value = false;
+  CLI::Option* opt = app_->add_flag(long_name(name), value, help);
+  // A flag given twice is refused like a value option given twice.
+  opt->multi_option_policy(CLI::MultiOptionPolicy::Throw);
+  return opt;
+}
+
+bool Command::has(const std::string& name) const {
+  return app_->count(long_name(name)) > 0;
+}
+
+void Command::refuse_options_as_values(const Arguments& argv) const {
   for (std::size_t i = 0; i < argv.size(); ++i) {
     const std::string& a = argv[i];
-    if (a == "--help" || a == "-h") {
-      help_ = true;
-      return;
-    }
-    if (a == "--") {  // ends the options: the rest are positionals, whatever they look like
-      positionals_.insert(positionals_.end(), argv.begin() + static_cast<long>(i) + 1, argv.end());
-      return;
-    }
-    if (a.rfind("--", 0) != 0) {
-      positionals_.push_back(a);
+    if (a == "--") return;                   // what follows is positional
+    if (a == "--help" || a == "-h") return;  // the help wins over what follows
+    if (a.rfind("--", 0) != 0) continue;
+    const auto eq = a.find('=');
+    const CLI::Option* opt = app_->get_option_no_throw(a.substr(0, eq));
+    if (opt == nullptr) continue;  // unknown: refuse_extras names it
+    if (eq != std::string::npos) {
+      if (!takes_value(opt)) throw UsageError(a.substr(0, eq) + " takes no value");
+      // CLI11 would take the next argument for an empty "--name=".
+      if (eq + 1 == a.size()) throw UsageError(a.substr(0, eq) + " needs a value");
       continue;
     }
-    std::string name = a.substr(2), value;
-    bool inline_value = false;
-    if (const auto eq = name.find('='); eq != std::string::npos) {
-      value = name.substr(eq + 1);
-      name = name.substr(0, eq);
-      inline_value = true;
+    if (!takes_value(opt)) continue;
+    if (i + 1 >= argv.size()) throw UsageError(a + " needs a value");
+    // "--out --format": the value is itself an option (a forgotten value); a negative number
+    // ("-2") is a value. Give "--out=--x" for a value that starts with "--".
+    const std::string& value = argv[++i];
+    if (value.rfind("--", 0) == 0) {
+      throw UsageError(a + " needs a value, got the option " + quote_token(value) + " (write " + a +
+                       "=VALUE for a value that starts with --)");
     }
-    const OptionSpec* spec = nullptr;
-    for (const auto& s : specs) {
-      if (s.name == name) spec = &s;
+  }
+}
+
+void Command::refuse_extras() const {
+  // CLI11 keeps the "--" that ended the options among the extras.
+  for (const std::string& token : app_->remaining()) {
+    if (token == "--") continue;
+    throw UsageError("unknown option " + cut(token.substr(0, token.find('='))) + " (see --help)");
+  }
+}
+
+void Command::translate(const CLI::ParseError& e) const {
+  if (dynamic_cast<const CLI::ArgumentMismatch*>(&e) != nullptr) {
+    // CLI11 names the option first: "--duration: At most 1 required but received 2".
+    const std::string what = e.what();
+    const CLI::Option* opt = app_->get_option_no_throw(what.substr(0, what.find(':')));
+    if (opt != nullptr) {
+      if (opt->count() > 1) throw UsageError(opt->get_name() + " given twice");
+      throw UsageError(opt->get_name() + " needs a value");
     }
-    if (!spec) throw UsageError("unknown option --" + name + " (see --help)");
-    if (spec->takes_value) {
-      if (!inline_value) {
-        if (i + 1 >= argv.size()) throw UsageError("--" + name + " needs a value");
-        value = argv[++i];
-        // "--out --format": the value is itself an option (a forgotten value); a negative
-        // number ("-2") is a value. Give "--out=--x" for a value that starts with "--".
-        if (value.rfind("--", 0) == 0) {
-          throw UsageError("--" + name + " needs a value, got the option " + quote_token(value) +
-                           " (write --" + name + "=VALUE for a value " + "that starts with --)");
-        }
+  }
+  throw UsageError("cannot read the arguments (" + e.get_name() + "; see --help)");
+}
+
+bool Command::parse(const Arguments& argv) {
+  positionals_.clear();
+  refuse_options_as_values(argv);
+  std::vector<std::string> reversed(argv.rbegin(), argv.rend());  // CLI11 reads from the back
+  // The first mistake on the line is reported: an unknown option, a stray argument, a bad
+  // value (in the order the options are declared), then a missing required option.
+  std::optional<UsageError> missing;
+  try {
+    app_->parse(reversed);
+  } catch (const CLI::CallForHelp&) {
+    return false;
+  } catch (const CLI::RequiredError&) {
+    refuse_extras();
+    for (const CLI::Option* opt : app_->get_options()) {
+      if (opt->get_required() && opt->count() == 0 && !missing) {
+        missing.emplace("missing required option " + opt->get_name());
       }
-    } else if (inline_value) {
-      throw UsageError("--" + name + " takes no value");
     }
-    if (values_.count(name)) throw UsageError("--" + name + " given twice");
-    values_[name] = value;
+    if (!missing) missing.emplace("a required option is missing (see --help)");
+  } catch (const CLI::ParseError& e) {
+    refuse_extras();
+    translate(e);
   }
-}
-
-std::string Args::string(const std::string& name) const {
-  const auto it = values_.find(name);
-  if (it == values_.end()) throw UsageError("missing required option --" + name);
-  return it->second;
-}
-
-std::string Args::string_or(const std::string& name, const std::string& fallback) const {
-  const auto it = values_.find(name);
-  return it == values_.end() ? fallback : it->second;
-}
-
-double Args::number(const std::string& name) const {
-  return parse_number(string(name), "--" + name);
-}
-
-double Args::number_or(const std::string& name, double fallback) const {
-  return has(name) ? number(name) : fallback;
-}
-
-long Args::integer_or(const std::string& name, long fallback) const {
-  if (!has(name)) return fallback;
-  const std::string text = string(name);
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(text.c_str(), &end, 10);
-  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE) {
-    throw UsageError("--" + name + ": expected an integer, got " + quote_token(text));
+  refuse_extras();
+  if (positionals_usage_.empty() && !positionals_.empty()) {
+    throw UsageError("unexpected argument " + quote_token(positionals_.front()));
   }
-  return v;
+  for (const Conversion& c : conversions_) {
+    if (c.option->count() > 0) c.convert(c.option->results().back());
+  }
+  if (missing) throw *missing;
+  return true;
 }
 
-std::vector<double> Args::numbers(const std::string& name, int count) const {
-  const std::string text = string(name);
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  int index = 0;
-  while (std::getline(ss, item, ',')) {
-    out.push_back(parse_number(item, "--" + name + " item " + std::to_string(++index)));
+std::string Command::help() const {
+  std::string usage = "flatflight " + name_;
+  if (!positionals_usage_.empty()) usage += " " + positionals_usage_;
+  std::vector<std::pair<std::string, std::string>> rows;
+  std::size_t width = 0;
+  for (const CLI::Option* opt : app_->get_options()) {
+    if (opt->get_positional() || opt == app_->get_help_ptr()) continue;
+    std::string left = opt->get_name();
+    if (takes_value(opt)) left += " " + opt->get_type_name();
+    std::string notes;
+    const auto range = ranges_.find(opt);
+    if (range != ranges_.end() && !range->second.empty()) notes = "range " + range->second + "; ";
+    if (!takes_value(opt)) {
+      notes += "flag, default off";
+    } else if (opt->get_required()) {
+      notes += "required";
+      usage += " " + left;
+    } else {
+      notes += "default " +
+               (opt->get_default_str().empty() ? std::string("none") : opt->get_default_str());
+    }
+    rows.emplace_back(left, opt->get_description() + " (" + notes + ")");
+    width = std::max(width, left.size());
   }
-  if (!text.empty() && text.back() == ',') {
-    throw UsageError("--" + name + ": trailing comma in '" + text + "'");
-  }
-  if (out.empty()) throw UsageError("--" + name + ": expected a comma-separated list of numbers");
-  if (count >= 0 && static_cast<int>(out.size()) != count) {
-    throw UsageError("--" + name + ": expected " + std::to_string(count) + " numbers, got " +
-                     std::to_string(out.size()));
+  rows.emplace_back("--help, -h", "show this help");
+  usage += " [OPTIONS]";
+  std::string out = "Usage: " + usage + "\n\n" + summary_ + "\n\nOptions:\n";
+  for (const auto& [left, right] : rows) {
+    out += "  " + left + std::string(std::max<std::size_t>(width, 10) + 2 - left.size(), ' ') +
+           right + "\n";
   }
   return out;
 }
 
-std::string format_help(const std::string& usage, const std::string& summary,
-                        const std::vector<OptionSpec>& specs) {
-  std::string out = "Usage: " + usage + "\n\n" + summary + "\n\nOptions:\n";
-  for (const auto& s : specs) out += "  " + s.help + "\n";
-  out += "  --help             show this help\n";
-  return out;
+int Command::print_help() const {
+  std::fputs(help().c_str(), stdout);
+  return kExitDone;
 }
 
 }  // namespace flatflight::cli

@@ -1,11 +1,14 @@
 // flatflight basin: Monte Carlo estimate of a controller's basin of attraction about hover.
 // The geometric controller flies on the batched simulator; `mpirun -n K flatflight basin ...`
 // splits the trials across K ranks and writes the same files.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "args.hpp"
 #include "commands.hpp"
@@ -18,31 +21,12 @@
 #include "flatflight/model/presets.hpp"
 #include "flatflight/sim/batch_shard.hpp"
 #include "flatflight/sim/monte_carlo.hpp"
+#include "progress.hpp"
 #include "report_hooks.hpp"
 
 namespace flatflight::cli {
 
 namespace {
-const std::vector<OptionSpec> kSpecs = {
-    {"vehicle", true, "--vehicle PRESET        crazyflie, hummingbird, plus or pico"},
-    {"controller", true, "--controller NAME      geometric or hover"},
-    {"trials", true, "--trials N             number of trials (default 1000)"},
-    {"seed", true, "--seed S               random seed (default 1)"},
-    {"out", true, "--out DIR              writes DIR/trials.csv and DIR/summary.json"},
-    {"max-rate", true, "--max-rate W           |omega(0)| ~ U[0, W] rad/s (default 20)"},
-    {"duration", true, "--duration T           seconds of flight per trial (default 5)"},
-    {"threads", true, "--threads K            worker threads (default: all cores)"},
-    {"scale", true,
-     "--scale S              Froude-scale the vehicle (model::scale_geometrically) and the "
-     "gains (K_p, K_R / S; K_v, K_w / sqrt(S)) by the length factor S (default 1)"},
-    {"similar-run", false,
-     "--similar-run          with --scale: scale the run too (duration, window x sqrt(S); "
-     "position tolerance x S, speed x sqrt(S), body rate / sqrt(S))"},
-    {"ideal-rotors", false,
-     "--ideal-rotors         no rotor limits (0 to 1e4 rad/s) and no motor lag: the "
-     "dynamics the basin theorem assumes"},
-};
-
 nlohmann::json bins_json(const std::vector<sim::BinnedFraction>& bins) {
   nlohmann::json a = nlohmann::json::array();
   for (const auto& b : bins) {
@@ -61,41 +45,50 @@ nlohmann::json vec_json(const Eigen::Vector3d& v) {
 }  // namespace
 
 int cmd_basin(const Arguments& argv) {
-  const Args args(argv, kSpecs);
-  if (args.help_requested()) {
-    std::printf("%s", format_help("flatflight basin --vehicle PRESET --controller geometric|hover "
-                                  "--trials N --seed S --out DIR",
-                                  "Monte Carlo basin of attraction about hover. Under mpirun -n "
-                                  "K (built with MPI) the trials are split across K processes; "
-                                  "the files are the same.",
-                                  kSpecs)
-                          .c_str());
-    return 0;
-  }
-  if (!args.positionals().empty())
-    throw UsageError("unexpected argument '" + args.positionals()[0] + "'");
-  const std::string vehicle_name = args.string("vehicle");
-  const std::string controller_name = args.string("controller");
-  const std::filesystem::path out_dir = args.string("out");
+  sim::MonteCarloOptions o;
+  std::string vehicle_name, controller_name, out;
+  long trial_count = o.trials, seed = static_cast<long>(o.seed), threads = o.threads;
+  double scale = 1.0;
+  bool similar_run = false, ideal_rotors = false, quiet = false;
+  Command cmd("basin",
+              "Monte Carlo basin of attraction about hover. Under mpirun -n K (built with MPI) "
+              "the trials are split across K processes; the files are the same.");
+  cmd.text("vehicle", vehicle_name, "PRESET", "crazyflie, hummingbird, plus or pico")->required();
+  cmd.text("controller", controller_name, "NAME", "geometric or hover")->required();
+  cmd.integer("trials", trial_count, "N", "number of trials", Range::closed(1, 1e7).by_library());
+  cmd.integer("seed", seed, "S", "random seed", Range::at_least(0).by_library());
+  cmd.text("out", out, "DIR", "writes DIR/trials.csv, DIR/summary.json, DIR/report.html")
+      ->required();
+  // Beyond the simulator's divergence bound every trial would stop at t = 0.
+  cmd.number("max-rate", o.max_body_rate, "W", "|omega(0)| ~ U[0, W] rad/s",
+             Range::closed(0.0, o.max_body_rate_bound));
+  cmd.number("duration", o.duration, "T", "seconds of flight per trial",
+             Range::left_open(0.0, 1e4).by_library());
+  cmd.integer("threads", threads, "K", "worker threads, 0: all cores", Range::closed(0, 1024));
+  cmd.number("scale", scale, "S",
+             "Froude-scale the vehicle (model::scale_geometrically) and the gains (K_p, K_R / S; "
+             "K_v, K_w / sqrt(S)) by the length factor S",
+             Range::closed(1e-3, 1e3));
+  cmd.flag("similar-run", similar_run,
+           "with --scale: scale the run too (duration, window x sqrt(S); position tolerance x S, "
+           "speed x sqrt(S), body rate / sqrt(S))");
+  cmd.flag("ideal-rotors", ideal_rotors,
+           "no rotor limits (0 to 1e4 rad/s) and no motor lag: the dynamics the basin theorem "
+           "assumes");
+  cmd.flag("quiet", quiet, "no progress bar (drawn on a terminal for runs over a second)");
+  if (!cmd.parse(argv)) return cmd.print_help();
+  const std::filesystem::path out_dir = out;
   if (controller_name != "geometric" && controller_name != "hover") {
     throw InputError("controller", "must be 'geometric' or 'hover', got '" + controller_name + "'");
   }
-  sim::MonteCarloOptions o;
-  o.trials = args.integer_or("trials", 1000);
-  const long seed = args.integer_or("seed", 1);
+  o.trials = trial_count;
   if (seed < 0) throw InputError("seed", "must be >= 0");
   o.seed = static_cast<std::uint64_t>(seed);
-  // Beyond the simulator's divergence bound every trial would stop at t = 0.
-  o.max_body_rate = in_range(args, "max-rate", 0.0, o.max_body_rate_bound, 20.0);
-  o.duration = args.number_or("duration", 5.0);
-  const long threads = args.integer_or("threads", 0);
-  if (threads < 0 || threads > 1024) throw UsageError("--threads: must be in [0, 1024]");
   o.threads = static_cast<int>(threads);
   if (o.trials > 10'000'000) throw UsageError("--trials: at most 10000000");
-  const double scale = in_range(args, "scale", 1e-3, 1e3, 1.0);
   model::VehicleParams params =
       model::scale_geometrically(model::preset_params(vehicle_name), scale);
-  if (args.has("ideal-rotors")) {
+  if (ideal_rotors) {
     for (model::Rotor& r : params.rotors) {
       r.min_speed = 0.0;
       r.max_speed = 1e4;
@@ -103,9 +96,9 @@ int cmd_basin(const Arguments& argv) {
     }
   }
   const model::Vehicle vehicle(params);
-  if (args.has("similar-run")) {
+  if (similar_run) {
     const double time = std::sqrt(scale);
-    if (!args.has("duration")) o.duration *= time;
+    if (!cmd.has("duration")) o.duration *= time;
     o.criterion.window *= time;
     o.criterion.position *= scale;
     o.criterion.speed *= time;
@@ -140,10 +133,26 @@ int cmd_basin(const Arguments& argv) {
   std::vector<sim::TrialInitial> initial;
   initial.reserve(static_cast<std::size_t>(last - first));
   for (long i = first; i < last; ++i) initial.push_back(sim::sample_initial_condition(o, i));
-  const auto outcomes = shard.gather(controller_name == "geometric"
-                                         ? sim::run_trials(vehicle, geo, initial, gains, o)
-                                         : sim::run_trials(vehicle, hov, initial, gains, o),
-                                     o.trials);
+  // In chunks, for the progress bar: each trial's outcome depends on its initial condition
+  // alone (as the MPI shards rely on), so the chunks give the outcomes of one call.
+  std::vector<sim::TrialOutcome> flown;
+  flown.reserve(initial.size());
+  {
+    std::optional<ProgressBar> bar;
+    if (!quiet && shard.rank() == 0) bar.emplace("flatflight basin: trials");
+    const std::size_t chunk = std::max<std::size_t>(256, initial.size() / 100 + 1);
+    for (std::size_t begin = 0; begin < initial.size(); begin += chunk) {
+      const std::vector<sim::TrialInitial> part(
+          initial.begin() + static_cast<long>(begin),
+          initial.begin() + static_cast<long>(std::min(initial.size(), begin + chunk)));
+      const auto outcomes = controller_name == "geometric"
+                                ? sim::run_trials(vehicle, geo, part, gains, o)
+                                : sim::run_trials(vehicle, hov, part, gains, o);
+      flown.insert(flown.end(), outcomes.begin(), outcomes.end());
+      if (bar) bar->update(static_cast<long>(flown.size()), static_cast<long>(initial.size()));
+    }
+  }
+  const auto outcomes = shard.gather(flown, o.trials);
   if (shard.rank() != 0) return 0;
   const sim::BasinCounts n = sim::count(outcomes);
 
@@ -168,7 +177,7 @@ int cmd_basin(const Arguments& argv) {
   j["vehicle"] = vehicle_name;
   j["scale"] = scale;
   j["tip_to_tip"] = vehicle.params().tip_to_tip;
-  j["ideal_rotors"] = args.has("ideal-rotors");
+  j["ideal_rotors"] = ideal_rotors;
   j["controller"] = controller_name;
   j["seed"] = o.seed;
   j["trials"] = n.trials;

@@ -14,19 +14,10 @@
 #include "flatflight/io/atomic_file.hpp"
 #include "flatflight/io/trajectory_files.hpp"
 #include "flatflight/model/presets.hpp"
+#include "progress.hpp"
 
 namespace flatflight::cli {
 namespace {
-
-const std::vector<OptionSpec> kSpecs = {
-    {"trajectory", true,
-     "--trajectory FILE     a JSON or Crazyflie CSV trajectory (x, y, z[, yaw])"},
-    {"reference", true, "--reference NAME     built-in: figure8, circle or lissajous"},
-    {"vehicle", true, "--vehicle PRESET     crazyflie, hummingbird, plus or pico"},
-    {"rate", true, "--rate HZ            samples per second"},
-    {"duration", true, "--duration S         seconds to sample (default: the whole trajectory)"},
-    {"out", true, "--out FILE.csv       where to write the samples (atomically)"},
-};
 
 constexpr const char* kHeader =
     "t,x,y,z,vx,vy,vz,ax,ay,az,jx,jy,jz,sx,sy,sz,yaw,yaw_rate,yaw_acc,qw,qx,qy,qz,wx,wy,wz,"
@@ -43,49 +34,56 @@ void append(std::string& line, const Eigen::Vector3d& v) {
 }  // namespace
 
 int cmd_flat(const Arguments& argv) {
-  const Args args(argv, kSpecs);
-  if (args.help_requested()) {
-    std::printf("%s", format_help("flatflight flat (--trajectory FILE | --reference NAME) "
-                                  "--vehicle PRESET --rate HZ [--duration S] --out FILE.csv",
-                                  "Samples a trajectory through the differential-flatness map: "
-                                  "one CSV row per sample with the flat outputs, attitude "
-                                  "quaternion (w,x,y,z), body rates and their derivative, "
-                                  "thrust and its derivatives, moments and rotor forces f1..fN.",
-                                  kSpecs)
-                          .c_str());
-    return 0;
+  std::string trajectory_file, reference_name, vehicle_name, out;
+  double rate = 0.0, duration = 0.0;
+  Command cmd("flat",
+              "Samples a trajectory through the differential-flatness map: one CSV row per "
+              "sample with the flat outputs, attitude quaternion (w,x,y,z), body rates and their "
+              "derivative, thrust and its derivatives, moments and rotor forces f1..fN.",
+              "(--trajectory FILE | --reference NAME)");
+  cmd.text("trajectory", trajectory_file, "FILE",
+           "a JSON or Crazyflie CSV trajectory (x, y, z[, yaw])")
+      ->default_str("none: give one of --trajectory, --reference");
+  cmd.text("reference", reference_name, "NAME", "built-in: figure8, circle or lissajous")
+      ->default_str("none: give one of --trajectory, --reference");
+  cmd.text("vehicle", vehicle_name, "PRESET", "crazyflie, hummingbird, plus or pico")->required();
+  cmd.number("rate", rate, "HZ", "samples per second", Range::positive())->required();
+  cmd.number("duration", duration, "S", "seconds to sample",
+             Range::described("> 0, at most the trajectory's duration"))
+      ->default_str("the whole trajectory");
+  cmd.text("out", out, "FILE.csv", "where to write the samples (atomically), - for standard output")
+      ->required();
+  bool quiet = false;
+  cmd.flag("quiet", quiet, "no progress bar (drawn on a terminal for runs over a second)");
+  if (!cmd.parse(argv)) return cmd.print_help();
+  if (!cmd.positionals().empty()) {
+    throw UsageError("unexpected argument " + quote_token(cmd.positionals().front()));
   }
-  if (!args.positionals().empty()) {
-    throw UsageError("unexpected argument '" + args.positionals().front() + "'");
-  }
-  if (args.has("trajectory") == args.has("reference")) {
+  if (cmd.has("trajectory") == cmd.has("reference")) {
     throw UsageError("give exactly one of --trajectory FILE and --reference NAME");
   }
-  const model::Vehicle vehicle = model::preset(args.string("vehicle"));
-  const double rate = args.number("rate");
-  if (!(rate > 0.0)) throw UsageError("--rate: must be positive");
-  const std::string out = args.string("out");
+  const model::Vehicle vehicle = model::preset(vehicle_name);
 
   std::optional<trajectory::PiecewisePolynomial> polynomial;
   std::optional<flatness::SinusoidalReference> reference;
   double available = 0.0;
-  if (args.has("trajectory")) {
-    check_input(args.string("trajectory"), "--trajectory");
-    polynomial = io::read_trajectory(args.string("trajectory"));
+  if (cmd.has("trajectory")) {
+    check_input(trajectory_file, "--trajectory");
+    polynomial = io::read_trajectory(trajectory_file);
     if (polynomial->dimension() != 3 && polynomial->dimension() != 4) {
       throw InputError("trajectory",
                        "must have 3 (x, y, z) or 4 (x, y, z, yaw) dimensions, has " +
                            std::to_string(polynomial->dimension()),
-                       args.string("trajectory"));
+                       trajectory_file);
     }
     available = polynomial->total_duration();
   } else {
-    reference = flatness::builtin_reference(args.string("reference"));
+    reference = flatness::builtin_reference(reference_name);
     available = reference->period;
   }
-  double duration = available;
-  if (args.has("duration")) {
-    duration = args.number("duration");
+  if (!cmd.has("duration")) {
+    duration = available;
+  } else {
     if (!(duration > 0.0)) throw UsageError("--duration: must be positive");
     if (polynomial && duration > available * (1.0 + 1e-12)) {
       throw UsageError("--duration: " + io::format_double(duration) +
@@ -110,7 +108,10 @@ int cmd_flat(const Arguments& argv) {
   csv += '\n';
   flatness::FlatState s;
   double max_force = 0.0, min_force = 1e300;
+  std::optional<ProgressBar> bar;
+  if (!quiet) bar.emplace("flatflight flat: sampling");
   for (long k = 0; k < count; ++k) {
+    if (bar && k % 1024 == 0) bar->update(k, count);
     const double t = static_cast<double>(k) / rate;
     const flatness::FlatOutput f =
         polynomial ? flatness::sample_flat_output(*polynomial, t) : reference->at(t);
@@ -120,7 +121,8 @@ int cmd_flat(const Arguments& argv) {
           f.jerk.allFinite() && f.snap.allFinite() && std::isfinite(f.yaw))) {
       throw InputError("trajectory",
                        "its coefficients overflow: the position or a derivative up to snap is "
-                       "not finite at t = " + format_number(t) + " s");
+                       "not finite at t = " +
+                           format_number(t) + " s");
     }
     const flatness::Singularity kind = flatness::flat_state(f, vehicle, s);
     if (kind != flatness::Singularity::kNone) throw flatness::SingularityError(kind, t);
@@ -146,6 +148,7 @@ int cmd_flat(const Arguments& argv) {
     max_force = std::max(max_force, s.rotor_forces.maxCoeff());
     min_force = std::min(min_force, s.rotor_forces.minCoeff());
   }
+  bar.reset();
   if (out == "-") {
     write_stdout(csv);
   } else {

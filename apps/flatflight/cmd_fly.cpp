@@ -35,66 +35,65 @@ std::string g(double v) {
   return buf;
 }
 
-// The help text states the library's defaults (sim::FlightSettings).
-std::vector<OptionSpec> specs() {
-  const sim::FlightSettings d;
-  return {
-      {"trajectory", true,
-       "--trajectory FILE     fly a trajectory file (JSON or Crazyflie CSV) instead of WAYPOINTS"},
-      {"vehicle", true, "--vehicle PRESET      crazyflie (default), hummingbird, plus, pico"},
-      {"controller", true,
-       "--controller NAME     geometric (default) or hover (the linear baseline)"},
-      {"no-feed-forward", false,
-       "--no-feed-forward     geometric: drop the omega_des, omega_dot_des feed-forward"},
-      {"motor-lag-compensation", false, "--motor-lag-compensation  command w_des + tau dw_des/dt"},
-      {"control-rate", true,
-       "--control-rate HZ     controller rate (default " + g(d.control_rate) + ")"},
-      {"physics-dt", true, "--physics-dt S        physics step (default " + g(d.physics_dt) + ")"},
-      {"log-rate", true, "--log-rate HZ         log rate (default " + g(d.log_rate) + ")"},
-      {"settle", true,
-       "--settle S            keep flying this long after the trajectory ends (default " +
-           g(d.settle) + ")"},
-      {"max-rms-error", true,
-       "--max-rms-error M     criterion: RMS position error over the trajectory (default " +
-           g(d.criteria.max_rms_position_error) + ")"},
-      {"max-error", true,
-       "--max-error M         criterion: maximum position error over the trajectory (default " +
-           g(d.criteria.max_position_error) + ")"},
-      {"max-final-error", true,
-       "--max-final-error M   criterion: position error at the end of the settle time (default " +
-           g(d.criteria.max_final_position_error) + ")"},
-      {"max-tilt", true,
-       "--max-tilt DEG        criterion: tilt of b3 from vertical over the run, 0..180 (default " +
-           g(d.criteria.max_tilt * 180.0 / std::numbers::pi) + ")"},
-      {"max-saturation", true,
-       "--max-saturation F    criterion: fraction of samples with a rotor at a speed limit, 0..1 "
-       "(default " +
-           g(d.criteria.max_saturated_fraction) + ")"},
-      {"out", true, "--out DIR             output folder (created; replaced as one set)"},
-  };
+// Every option, bound to the library's settings (sim::FlightSettings): the help states the
+// library's defaults and ranges.
+struct FlyOptions {
+  sim::FlightSettings settings;
+  std::string trajectory, vehicle = "crazyflie", controller, out;
+  bool no_feed_forward = false, quiet = false;
+  double max_tilt_deg = 0.0;
+};
+
+void declare(Command& cmd, FlyOptions& f) {
+  sim::FlightSettings& s = f.settings;
+  sim::FlightCriteria& c = s.criteria;
+  f.controller = sim::to_string(s.controller);
+  f.max_tilt_deg = c.max_tilt * 180.0 / std::numbers::pi;
+  cmd.text("trajectory", f.trajectory, "FILE",
+           "fly a trajectory file (JSON or Crazyflie CSV; - for JSON on standard input) instead "
+           "of WAYPOINTS")
+      ->default_str("none: plan through WAYPOINTS");
+  cmd.text("vehicle", f.vehicle, "PRESET", "crazyflie, hummingbird, plus, pico");
+  cmd.text("controller", f.controller, "NAME", "geometric or hover (the linear baseline)");
+  cmd.flag("no-feed-forward", f.no_feed_forward,
+           "geometric: drop the omega_des, omega_dot_des feed-forward");
+  cmd.flag("motor-lag-compensation", s.motor_lag_compensation, "command w_des + tau dw_des/dt");
+  cmd.number("control-rate", s.control_rate, "HZ", "controller rate, Hz",
+             Range::closed(sim::kMinControlRate, sim::kMaxControlRate).by_library());
+  cmd.number("physics-dt", s.physics_dt, "S", "physics step, s",
+             Range::closed(sim::kMinPhysicsDt, sim::kMaxPhysicsDt).by_library());
+  cmd.number("log-rate", s.log_rate, "HZ", "log rate, Hz (at least 2 samples over the trajectory)",
+             Range::left_open(0.0, sim::kMaxLogRate).by_library());
+  cmd.number("settle", s.settle, "S", "keep flying this long after the trajectory ends, s",
+             Range::closed(0.0, sim::kMaxSettle).by_library());
+  cmd.number("max-rms-error", c.max_rms_position_error, "M",
+             "criterion: RMS position error over the trajectory, m",
+             Range::at_least(0.0).by_library());
+  cmd.number("max-error", c.max_position_error, "M",
+             "criterion: maximum position error over the trajectory, m",
+             Range::at_least(0.0).by_library());
+  cmd.number("max-final-error", c.max_final_position_error, "M",
+             "criterion: position error at the end of the settle time, m",
+             Range::at_least(0.0).by_library());
+  cmd.number("max-tilt", f.max_tilt_deg, "DEG", "criterion: tilt of b3 from vertical over the run",
+             Range::closed(0.0, 180.0));
+  cmd.number("max-saturation", c.max_saturated_fraction, "F",
+             "criterion: fraction of samples with a rotor at a speed limit",
+             Range::closed(0.0, 1.0));
+  cmd.text("out", f.out, "DIR", "output folder (created; replaced as one set)")->required();
+  cmd.flag("quiet", f.quiet, "no progress bar (drawn on a terminal for runs over a second)");
 }
 
-sim::FlightSettings settings_from(const Args& args) {
-  sim::FlightSettings s;
+// The settings the options state, checked by the library against the options' names.
+sim::FlightSettings settings_from(const FlyOptions& f) {
+  sim::FlightSettings s = f.settings;
   try {
-    s.controller =
-        sim::controller_kind_from_name(args.string_or("controller", sim::to_string(s.controller)));
+    s.controller = sim::controller_kind_from_name(f.controller);
   } catch (const InputError& e) {
     throw UsageError("--controller: " + e.message());
   }
-  s.geometric_options.feed_forward = !args.has("no-feed-forward");
-  s.motor_lag_compensation = args.has("motor-lag-compensation");
-  s.control_rate = args.number_or("control-rate", s.control_rate);
-  s.physics_dt = args.number_or("physics-dt", s.physics_dt);
-  s.log_rate = args.number_or("log-rate", s.log_rate);
-  s.settle = args.number_or("settle", s.settle);
-  sim::FlightCriteria& c = s.criteria;
-  c.max_rms_position_error = args.number_or("max-rms-error", c.max_rms_position_error);
-  c.max_position_error = args.number_or("max-error", c.max_position_error);
-  c.max_final_position_error = args.number_or("max-final-error", c.max_final_position_error);
-  c.max_tilt = in_range(args, "max-tilt", 0.0, 180.0, c.max_tilt * 180.0 / std::numbers::pi) *
-               std::numbers::pi / 180.0;
-  c.max_saturated_fraction = in_range(args, "max-saturation", 0.0, 1.0, c.max_saturated_fraction);
+  s.geometric_options.feed_forward = !f.no_feed_forward;
+  s.criteria.max_tilt = f.max_tilt_deg * std::numbers::pi / 180.0;
   // The library's ranges, reported against the option that set them.
   const std::map<std::string, std::string> options = {
       {"control_rate", "--control-rate"},
@@ -105,7 +104,6 @@ sim::FlightSettings settings_from(const Args& args) {
       {"max_position_error", "--max-error"},
       {"max_final_position_error", "--max-final-error"}};
   with_option_names(options, [&] { sim::validate(s); });
-  return s;
   return s;
 }
 
@@ -128,29 +126,25 @@ void print_criteria(const sim::FlightResult& flight) {
 }  // namespace
 
 int cmd_fly(const Arguments& argv) {
-  const std::vector<OptionSpec> kSpecs = specs();
-  const Args args(argv, kSpecs);
-  if (args.help_requested()) {
-    std::printf("%s",
-                format_help("flatflight fly (WAYPOINTS | --trajectory FILE) --out DIR [options]",
-                            "Plans a minimum-snap trajectory through WAYPOINTS (YAML or CSV, "
-                            "see flatflight plan --help), checks it against the vehicle's "
-                            "limits through the flatness map, and flies it in the simulator "
-                            "under the geometric controller with the flatness feed-forward.\n"
-                            "Writes DIR/trajectory.json, DIR/log.csv and DIR/summary.json.",
-                            kSpecs)
-                    .c_str());
-    return 0;
-  }
-  const bool from_file = args.has("trajectory");
-  if (from_file == (args.positionals().size() == 1) || args.positionals().size() > 1) {
+  FlyOptions f;
+  Command cmd("fly",
+              "Plans a minimum-snap trajectory through WAYPOINTS (YAML or CSV, see flatflight "
+              "plan --help; - for YAML on standard input), checks it against the vehicle's limits "
+              "through the flatness map, and flies it in the simulator under the geometric "
+              "controller with the flatness feed-forward.\nWrites DIR/trajectory.json, "
+              "DIR/log.csv and DIR/summary.json.",
+              "(WAYPOINTS | --trajectory FILE)");
+  declare(cmd, f);
+  if (!cmd.parse(argv)) return cmd.print_help();
+  const bool from_file = cmd.has("trajectory");
+  if (from_file == (cmd.positionals().size() == 1) || cmd.positionals().size() > 1) {
     throw UsageError("give either one WAYPOINTS file or --trajectory FILE (see --help)");
   }
-  const std::filesystem::path out_dir = args.string("out");
-  const model::Vehicle vehicle = model::preset(args.string_or("vehicle", "crazyflie"));
-  const sim::FlightSettings settings = settings_from(args);
+  const std::filesystem::path out_dir = f.out;
+  const model::Vehicle vehicle = model::preset(f.vehicle);
+  const sim::FlightSettings settings = settings_from(f);
 
-  const std::string source = from_file ? args.string("trajectory") : args.positionals()[0];
+  const std::string source = from_file ? f.trajectory : cmd.positionals()[0];
   // Refuses an output folder that cannot be replaced as a whole before any work. The set may
   // also hold the waypoint file's world and the report of the run.
   std::vector<std::string> names = io::flight_file_names();
@@ -190,9 +184,12 @@ int cmd_fly(const Arguments& argv) {
   // 2. and 3. Feasibility through the flatness map, then the flight.
   sim::FlightResult flight;
   {
-    ProgressBar bar("flatflight fly: flying");
+    std::optional<ProgressBar> bar;
     sim::FlightSettings with_progress = settings;
-    with_progress.progress = bar.callback();
+    if (!f.quiet) {
+      bar.emplace("flatflight fly: flying");
+      with_progress.progress = bar->callback();
+    }
     flight = sim::fly(vehicle, traj, with_progress);
   }
   const sim::FlightMetrics& m = flight.metrics;

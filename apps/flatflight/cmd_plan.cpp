@@ -24,23 +24,6 @@
 namespace flatflight::cli {
 namespace {
 
-const std::vector<OptionSpec> kOptions = {
-    {"out", true, "--out FILE         where to write the trajectory (required)"},
-    {"format", true,
-     "--format FORMAT    json | crazyflie | samples (default: crazyflie for a .csv FILE, "
-     "else json)"},
-    {"order", true,
-     "--order ORDER      acc | jerk | snap: the derivative minimised (default: the file's, "
-     "else snap)"},
-    {"rate", true, "--rate HZ          sample rate for --format samples (default 100)"},
-    {"max-pieces", true,
-     "--max-pieces K     re-fit into at most K degree-7 pieces (C^3), reporting the "
-     "position error (a Crazyflie holds 31)"},
-    {"vehicle", true,
-     "--vehicle PRESET   crazyflie (default), hummingbird, plus, pico: the planner's radius, "
-     "box and limits around obstacles, and the report's feasibility"},
-};
-
 std::string g(double v) {
   char buf[40];
   std::snprintf(buf, sizeof(buf), "%.6g", v);
@@ -77,59 +60,65 @@ void print_planned(const planning::Plan& p, const model::Vehicle& vehicle, bool 
 }  // namespace
 
 int cmd_plan(const Arguments& argv) {
-  const Args args(argv, kOptions);
-  if (args.help_requested()) {
-    std::printf("%s", format_help("flatflight plan WAYPOINTS --out FILE [OPTIONS]",
-                                  "Plans a minimum-snap (or -jerk, -acceleration) trajectory "
-                                  "through the waypoints of a YAML file or a CSV with header "
-                                  "t,x,y,z[,yaw]\n(t: the time each waypoint is reached; "
-                                  "without it, durations come from a trapezoidal speed "
-                                  "profile).\nRest to rest unless the file says otherwise. "
-                                  "With bounds, obstacles, a window or a clearance in the file, "
-                                  "the trajectory is planned\naround them for --vehicle and "
-                                  "certified collision-free; world.json is written beside it.\n"
-                                  "Formats: docs/formats.md.",
-                                  kOptions)
-                          .c_str());
-    return 0;
-  }
-  if (args.positionals().size() != 1) {
+  std::string out, format_name, order_name, vehicle_name = "crazyflie";
+  io::TrajectoryWriteOptions write_options;
+  long max_pieces = 0;
+  Command cmd("plan",
+              "Plans a minimum-snap (or -jerk, -acceleration) trajectory through the waypoints of "
+              "a YAML file or a CSV with header t,x,y,z[,yaw]\n(t: the time each waypoint is "
+              "reached; without it, durations come from a trapezoidal speed profile).\nRest to "
+              "rest unless the file says otherwise. With bounds, obstacles, a window or a "
+              "clearance in the file, the trajectory is planned\naround them for --vehicle and "
+              "certified collision-free; world.json is written beside it.\nWAYPOINTS may be - "
+              "(YAML on standard input). Formats: docs/formats.md.",
+              "WAYPOINTS");
+  cmd.text("out", out, "FILE", "where to write the trajectory")->required();
+  cmd.text("format", format_name, "FORMAT", "json | crazyflie | samples")
+      ->default_str("crazyflie for a .csv FILE, else json");
+  cmd.text("order", order_name, "ORDER", "acc | jerk | snap: the derivative minimised")
+      ->default_str("the file's, else snap");
+  cmd.number("rate", write_options.sample_rate, "HZ", "sample rate for --format samples",
+             Range::positive());
+  cmd.integer("max-pieces", max_pieces, "K",
+              "re-fit into at most K degree-7 pieces (C^3), reporting the position error (a "
+              "Crazyflie holds 31)",
+              Range::closed(1, 1e6))
+      ->default_str("no re-fit");
+  cmd.text("vehicle", vehicle_name, "PRESET",
+           "crazyflie, hummingbird, plus, pico: the planner's radius, box and limits around "
+           "obstacles, and the report's feasibility");
+  if (!cmd.parse(argv)) return cmd.print_help();
+  if (cmd.positionals().size() != 1) {
     throw UsageError("expected one WAYPOINTS file, got " +
-                     std::to_string(args.positionals().size()) + " (see --help)");
+                     std::to_string(cmd.positionals().size()) + " (see --help)");
   }
-  const std::string out = args.string("out");
   io::TrajectoryFormat format = io::TrajectoryFormat::kJson;
-  if (args.has("format")) {
+  if (cmd.has("format")) {
     try {
-      format = io::parse_trajectory_format(args.string("format"));
+      format = io::parse_trajectory_format(format_name);
     } catch (const InputError& e) {
       throw UsageError("--format: " + e.message());
     }
   } else if (out.size() >= 4 && out.substr(out.size() - 4) == ".csv") {
     format = io::TrajectoryFormat::kCrazyflie;
   }
-  if (args.has("rate") && format != io::TrajectoryFormat::kSamples) {
+  if (cmd.has("rate") && format != io::TrajectoryFormat::kSamples) {
     throw UsageError("--rate applies to --format samples only");
   }
-  io::TrajectoryWriteOptions write_options;
-  write_options.sample_rate = args.number_or("rate", 100.0);
-  if (!(write_options.sample_rate > 0.0)) throw UsageError("--rate: must be positive");
-  const long max_pieces = args.integer_or("max-pieces", 0);
-  if (args.has("max-pieces") && max_pieces < 1) throw UsageError("--max-pieces: must be >= 1");
 
-  const std::filesystem::path input = args.positionals()[0];
+  const std::filesystem::path input = cmd.positionals()[0];
   check_input(input, "WAYPOINTS");
   io::refuse_output_over_inputs(out, std::span(&input, 1), "--out");
   const io::WaypointFile file = read_waypoints_or_stdin(input);
   int order = file.order.value_or(planning::kDefaultOrder);
-  if (args.has("order")) {
+  if (cmd.has("order")) {
     try {
-      order = trajectory::order_from_name(args.string("order"));
+      order = trajectory::order_from_name(order_name);
     } catch (const InputError& e) {
       throw UsageError("--order: " + e.message());
     }
   }
-  const model::Vehicle vehicle = model::preset(args.string_or("vehicle", "crazyflie"));
+  const model::Vehicle vehicle = model::preset(vehicle_name);
   const planning::PlannedTrajectory plan = planning::plan_waypoints(file, order, vehicle);
   const trajectory::PiecewisePolynomial& traj = plan.trajectory;
 
@@ -179,7 +168,7 @@ int cmd_plan(const Arguments& argv) {
   io::ReportOptions report = plan_report_options(
       written, vehicle, file.source,
       format == io::TrajectoryFormat::kSamples ? "" : out_path.filename().string());
-  report.world = world_beside(args.positionals()[0]);
+  report.world = world_beside(cmd.positionals()[0]);
   if (const auto world = file_world_json(file)) {  // the file's own world
     report.world = dir / "world.json";
     io::write_file_atomically(*report.world, *world);

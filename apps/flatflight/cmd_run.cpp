@@ -23,11 +23,6 @@
 namespace flatflight::cli {
 namespace {
 
-const std::vector<OptionSpec> kSpecs = {
-    {"out", true, "--out DIR             output folder (created; files replaced atomically)"},
-    {"quiet", false, "--quiet               no progress bar"},
-};
-
 std::string g(double v) {
   char buf[40];
   std::snprintf(buf, sizeof(buf), "%.4g", v);
@@ -37,27 +32,27 @@ std::string g(double v) {
 }  // namespace
 
 int cmd_run(const Arguments& argv) {
-  const Args args(argv, kSpecs);
-  if (args.help_requested()) {
-    std::printf("%s", format_help("flatflight run SCENARIO --out DIR [options]",
-                                  "Flies a scenario file (vehicles, controllers or sequenced "
-                                  "phases, the world, criteria; docs/scenarios.md) and checks "
-                                  "its pass criteria. Writes DIR/log-NAME.csv, "
-                                  "DIR/summary.json, DIR/world.json and DIR/report.html. Exit 0 "
-                                  "when every criterion passed, 4 when one failed.",
-                                  kSpecs)
-                          .c_str());
-    return 0;
-  }
-  if (args.positionals().size() != 1) throw UsageError("expected one SCENARIO file (see --help)");
-  const std::filesystem::path out_dir = args.string("out");
-  const sim::Scenario scenario = io::read_scenario(args.positionals()[0]);
+  std::string out;
+  bool quiet = false;
+  Command cmd("run",
+              "Flies a scenario file (vehicles, controllers or sequenced phases, the world, "
+              "criteria; docs/scenarios.md) and checks its pass criteria. Writes "
+              "DIR/log-NAME.csv, DIR/summary.json, DIR/world.json and DIR/report.html. Exit 0 "
+              "when every criterion passed, 4 when one failed.",
+              "SCENARIO");
+  cmd.text("out", out, "DIR", "output folder (created; files replaced atomically)")->required();
+  cmd.flag("quiet", quiet, "no progress bar (drawn on a terminal for runs over a second)");
+  if (!cmd.parse(argv)) return cmd.print_help();
+  if (cmd.positionals().size() != 1) throw UsageError("expected one SCENARIO file (see --help)");
+  const std::filesystem::path out_dir = out;
+  const std::string& scenario_file = cmd.positionals()[0];
+  const sim::Scenario scenario = io::read_scenario(scenario_file);
   // Refuses an output folder that cannot be replaced as a whole before any work.
   std::vector<std::string> names = io::run_file_names(scenario);
   names.push_back("report.html");
-  io::OutputSet outputs(out_dir, names, {.inputs = {args.positionals()[0]}, .field = "--out"});
+  io::OutputSet outputs(out_dir, names, {.inputs = {scenario_file}, .field = "--out"});
   std::optional<ProgressBar> progress;
-  if (!args.has("quiet")) progress.emplace("run");
+  if (!quiet) progress.emplace("run");
   sim::ScenarioRunOptions options;
   if (progress) {
     options.progress = [&progress](double f) { progress->update(std::lround(1000.0 * f), 1000); };

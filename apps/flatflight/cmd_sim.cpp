@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "args.hpp"
@@ -11,45 +12,41 @@
 #include "flatflight/io/log_csv.hpp"
 #include "flatflight/model/presets.hpp"
 #include "flatflight/sim/simulator.hpp"
+#include "progress.hpp"
 
 namespace flatflight::cli {
 namespace {
 
-const std::vector<OptionSpec> kSpecs = {
-    {"vehicle", true, "--vehicle PRESET          crazyflie, hummingbird, plus or pico"},
-    {"rotor-speeds", true, "--rotor-speeds W1,...,WN  rad/s, held for the whole run"},
-    {"initial-velocity", true, "--initial-velocity VX,VY,VZ  m/s, world frame (default 0,0,0)"},
-    {"initial-omega", true, "--initial-omega WX,WY,WZ  rad/s, body frame (default 0,0,0)"},
-    {"duration", true, "--duration S             seconds to simulate"},
-    {"rate", true, "--rate HZ                 log rate (default 100)"},
-    {"physics-dt", true, "--physics-dt S           RK4 step (default 1e-4)"},
-    {"out", true, "--out LOG.csv             where to write the log (atomically)"},
-};
-
-Eigen::Vector3d vector3(const Args& args, const std::string& name) {
-  if (!args.has(name)) return Eigen::Vector3d::Zero();
-  const auto v = args.numbers(name, 3);
+Eigen::Vector3d vector3(const std::vector<double>& v) {
   return {v[0], v[1], v[2]};
 }
 
 }  // namespace
 
 int cmd_sim(const Arguments& argv) {
-  const Args args(argv, kSpecs);
-  if (args.help_requested()) {
-    std::printf("%s", format_help("flatflight sim --vehicle PRESET --rotor-speeds W1,...,WN "
-                                  "--duration S --out LOG.csv [options]",
-                                  "Open loop: the vehicle starts level at the origin with its "
-                                  "rotors already spinning at the given speeds, held there.",
-                                  kSpecs)
-                          .c_str());
-    return 0;
-  }
-  if (!args.positionals().empty()) {
-    throw UsageError("unexpected argument '" + args.positionals().front() + "'");
-  }
-  const model::Vehicle vehicle = model::preset(args.string("vehicle"));
-  const std::vector<double> speeds = args.numbers("rotor-speeds");
+  std::string vehicle_name, out;
+  std::vector<double> speeds, initial_velocity{0.0, 0.0, 0.0}, initial_omega{0.0, 0.0, 0.0};
+  double duration = 0.0, rate = 100.0, physics_dt = 1e-4;
+  Command cmd("sim",
+              "Open loop: the vehicle starts level at the origin with its rotors already "
+              "spinning at the given speeds, held there.");
+  cmd.text("vehicle", vehicle_name, "PRESET", "crazyflie, hummingbird, plus or pico")->required();
+  cmd.numbers("rotor-speeds", speeds, -1, "W1,...,WN", "rad/s, one per rotor, held for the run",
+              Range::described("each within the vehicle's rotor speed range"))
+      ->required();
+  cmd.numbers("initial-velocity", initial_velocity, 3, "VX,VY,VZ", "m/s, world frame",
+              Range::any());
+  cmd.numbers("initial-omega", initial_omega, 3, "WX,WY,WZ", "rad/s, body frame", Range::any());
+  cmd.number("duration", duration, "S", "seconds to simulate", Range::positive())->required();
+  cmd.number("rate", rate, "HZ", "log rate", Range::positive());
+  cmd.number("physics-dt", physics_dt, "S", "RK4 step",
+             Range::described("(0, duration], dividing the duration"));
+  cmd.text("out", out, "LOG.csv", "where to write the log (atomically), - for standard output")
+      ->required();
+  bool quiet = false;
+  cmd.flag("quiet", quiet, "no progress bar (drawn on a terminal for runs over a second)");
+  if (!cmd.parse(argv)) return cmd.print_help();
+  const model::Vehicle vehicle = model::preset(vehicle_name);
   if (static_cast<int>(speeds.size()) != vehicle.rotor_count()) {
     throw UsageError("--rotor-speeds: the " + vehicle.name() + " has " +
                      std::to_string(vehicle.rotor_count()) + " rotors, got " +
@@ -66,11 +63,6 @@ int cmd_sim(const Arguments& argv) {
     }
     w[i] = v;
   }
-  const double duration = args.number("duration");
-  if (!(duration > 0.0)) throw UsageError("--duration: must be positive");
-  const double rate = args.number_or("rate", 100.0);
-  if (!(rate > 0.0)) throw UsageError("--rate: must be positive");
-  const double physics_dt = args.number_or("physics-dt", 1e-4);
   if (!(physics_dt > 0.0) || physics_dt > duration) {
     throw UsageError("--physics-dt: must be positive and at most the duration");
   }
@@ -92,18 +84,23 @@ int cmd_sim(const Arguments& argv) {
     throw UsageError("--duration: " + format_number(duration) + " s at --rate " +
                      format_number(rate) + " Hz is more than 1e7 log samples");
   }
-  const std::string out = args.string("out");
 
   model::State initial;
-  initial.velocity = vector3(args, "initial-velocity");
-  initial.omega_B = vector3(args, "initial-omega");
+  initial.velocity = vector3(initial_velocity);
+  initial.omega_B = vector3(initial_omega);
   initial.rotor_speeds = w;
   const std::vector<sim::Agent> agents{sim::open_loop_agent(vehicle, initial, w, 1.0 / physics_dt)};
   sim::Options options;
   options.duration = duration;
   options.physics_dt = physics_dt;
   options.log_rate = rate;
+  std::optional<ProgressBar> bar;
+  if (!quiet) {
+    bar.emplace("flatflight sim: simulating");
+    options.progress = bar->callback();
+  }
   const sim::Result result = sim::simulate(agents, options);
+  bar.reset();
   if (out == "-") {
     write_stdout(io::log_to_csv(result.logs[0]));
   } else {
