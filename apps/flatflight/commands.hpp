@@ -1,12 +1,9 @@
 #pragma once
 // The subcommands of the flatflight tool; each lives in its own cmd_<name>.cpp and returns
 // the process exit code (0 ok, 1 bad input or failed run, 2 usage error).
-#include <string>
-#include <vector>
+#include "args.hpp"  // Arguments
 
 namespace flatflight::cli {
-
-using Arguments = std::vector<std::string>;
 
 int cmd_sim(const Arguments& args);     // open-loop and scenario simulation
 int cmd_flat(const Arguments& args);    // sample a trajectory through the flatness map

@@ -3,6 +3,7 @@
 // naming the option, and echoed input cut to 40 bytes.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <sstream>
 #include <string>
 
@@ -81,6 +82,28 @@ TEST(CliArgs, FlagsValuesAndTokensAreRefusedNamingTheOption) {
   // The first mistake on the line: an unknown option before a missing required one.
   expect_error("basin --bogus=3", 2,
                "flatflight basin: error: unknown option --bogus (see --help)");
+}
+
+// --quiet: accepted by every command that can draw a progress bar (none is drawn here: standard
+// error is a pipe).
+TEST(CliArgs, QuietIsAcceptedWhereAProgressBarCanBeDrawn) {
+  const std::string out = ::testing::TempDir() + "/flatflight_cli_args_quiet";
+  const auto sim = run_cli(
+      "sim --vehicle crazyflie --rotor-speeds 1,1,1,1 --duration 0.1 --quiet "
+      "--out " +
+      out + ".csv");
+  EXPECT_EQ(sim.exit_code, 0) << sim.output;
+  EXPECT_EQ(sim.output.find('\r'), std::string::npos);
+  const auto flat = run_cli("flat --reference circle --vehicle crazyflie --rate 10 --quiet --out " +
+                            out + ".csv");
+  EXPECT_NE(flat.output.find("wrote"), std::string::npos) << flat.output;
+  const auto basin = run_cli(
+      "basin --vehicle crazyflie --controller hover --trials 2 --duration "
+      "1 --quiet --out " +
+      out);
+  EXPECT_EQ(basin.exit_code, 0) << basin.output;
+  std::filesystem::remove_all(out);
+  std::filesystem::remove(out + ".csv");
 }
 
 TEST(CliArgs, LongTokensAreCutInTheMessage) {
