@@ -5,9 +5,14 @@
   python/flat_state_batch    the full forward map over 10^5 samples in one call, ns/sample,
                              against BM_FlatnessForwardFull (C++, the same lissajous samples,
                              the same flat_state per sample) measured just before: target
-                             ratio <= 1.5. The batch also reads its input from numpy and
-                             writes 75 numbers per sample into fresh numpy arrays (page
-                             faults included); the C++ benchmark keeps one FlatState in cache.
+                             ratio <= 1.5, and against the same library loop timed inside
+                             this process (_time_flat_state_loop: flat_state over the same
+                             10^5 samples from a std::vector); the target holds for both. The
+                             batch also reads its input from numpy (finiteness checked) and
+                             writes 75 numbers per sample into fresh numpy arrays (one block
+                             per call, reused once freed); the C++ benchmark keeps one
+                             FlatState in cache.
+  python/flat_state_out      the same into the caller's arrays (out=, the previous result).
   python/flat_inputs_batch   the lean map (flat_inputs) the same way, against BM_FlatnessForward.
 
 Usage: /usr/bin/python3 bench/python_bindings.py --build DIR [--samples N]
@@ -66,7 +71,10 @@ def main():
     single = best_of(lambda: ff.flat_state(vehicle, one), 7, 5_000)
     cxx = cxx_ns_per_sample(args.build, "BM_FlatnessForwardFull")
     batch = best_of(lambda: ff.flat_state(vehicle, flats), 7, 3) / n * 1e9
-    ratio = batch / cxx
+    cxx_here = ff._core._time_flat_state_loop(vehicle, flats, 7)
+    previous = ff.flat_state(vehicle, flats)
+    into = best_of(lambda: ff.flat_state(vehicle, flats, out=previous), 7, 3) / n * 1e9
+    ratio = batch / min(cxx, cxx_here)
     cxx_lean = cxx_ns_per_sample(args.build, "BM_FlatnessForward")
     lean = best_of(lambda: ff.flat_inputs(vehicle, flats), 7, 3) / n * 1e9
 
@@ -75,8 +83,11 @@ def main():
         ("python/flat_state_1 (one FlatOutput -> dict)", f"{single * 1e9:.4g} ns",
          f"cxx_ns_per_sample={cxx:.4g}"),
         (f"python/flat_state_batch ({n} samples, one call)", f"{batch * n / 1e6:.4g} ms",
-         f"ns_per_sample={batch:.4g}  cxx_ns_per_sample={cxx:.4g}  ratio={ratio:.3g}  "
+         f"ns_per_sample={batch:.4g}  cxx_ns_per_sample={cxx:.4g}  "
+         f"cxx_in_process_ns_per_sample={cxx_here:.4g}  ratio={ratio:.3g}  "
          f"target<={TARGET}  samples_per_s={1e9 / batch:.4g}"),
+        (f"python/flat_state_out ({n} samples, out=)", f"{into * n / 1e6:.4g} ms",
+         f"ns_per_sample={into:.4g}  ratio={into / min(cxx, cxx_here):.3g}"),
         (f"python/flat_inputs_batch ({n} samples, lean map)", f"{lean * n / 1e6:.4g} ms",
          f"ns_per_sample={lean:.4g}  cxx_ns_per_sample={cxx_lean:.4g}  "
          f"ratio={lean / cxx_lean:.3g}  samples_per_s={1e9 / lean:.4g}"),

@@ -118,9 +118,12 @@ py::dict basin_margins_batch(const py::object& R, const py::object& R_des,
                                   "attitude_energy_margin",
                                   nullptr};
   std::array<double*, 12> col{};
-  for (std::size_t i = 0; i < 12; ++i) col[i] = c.add(number_names[i]);
-  bool* tracking = c.add_bool("tracking_guaranteed");
-  bool* attitude = c.add_bool("attitude_guaranteed");
+  for (std::size_t i = 0; i < 12; ++i) c.add(number_names[i], col[i]);
+  bool* tracking = nullptr;
+  c.add("tracking_guaranteed", tracking);
+  bool* attitude = nullptr;
+  c.add("attitude_guaranteed", attitude);
+  c.allocate();
   {
     py::gil_scoped_release release;
     for (py::ssize_t k = 0; k < n; ++k) {

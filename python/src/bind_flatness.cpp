@@ -6,9 +6,12 @@
 // missing fields are zero. They loop in C++ with the GIL released and return a dict of
 // arrays with a leading axis of n samples (none for a single sample).
 #include <pybind11/stl.h>
+#include <time.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "bindings.hpp"
 #include "flatflight/error.hpp"
@@ -176,9 +179,9 @@ class FlatSamples {
 // Writes FlatOutputs into columns named as its fields.
 struct FlatOutputColumns {
   explicit FlatOutputColumns(Columns& c) {
-    time = c.add("time");
-    for (std::size_t i = 0; i < 6; ++i) vec[i] = c.add(kVectorKeys[i], {3});
-    for (std::size_t i = 0; i < 4; ++i) yaw[i] = c.add(kYawKeys[i]);
+    c.add("time", time);
+    for (std::size_t i = 0; i < 6; ++i) c.add(kVectorKeys[i], vec[i], {3});
+    for (std::size_t i = 0; i < 4; ++i) c.add(kYawKeys[i], yaw[i]);
   }
   void put(py::ssize_t k, const FlatOutput& f) const {
     time[k] = f.time;
@@ -188,7 +191,7 @@ struct FlatOutputColumns {
     }
     for (std::size_t i = 0; i < 4; ++i) yaw[i][k] = f.*kYawMembers[i];
   }
-  double* time;
+  double* time = nullptr;
   std::array<double*, 6> vec{};
   std::array<double*, 4> yaw{};
 };
@@ -243,7 +246,8 @@ void run_batch(py::ssize_t n, bool single, OnSingular policy, std::int32_t* kind
 
 py::dict flat_state_batch(const model::Vehicle& vehicle, const py::object& flat,
                           const py::object& t, const std::string& on_singular,
-                          double thrust_tolerance, double heading_tolerance) {
+                          double thrust_tolerance, double heading_tolerance,
+                          const py::object& out) {
   const OnSingular policy = on_singular_argument(on_singular);
   const flatness::SingularityTolerance tol = tolerance_of(thrust_tolerance, heading_tolerance);
   const FlatSamples samples(flat, t);
@@ -251,24 +255,43 @@ py::dict flat_state_batch(const model::Vehicle& vehicle, const py::object& flat,
   const py::ssize_t nr = vehicle.rotor_count();
   Columns c(n, samples.single());
   FlatOutputColumns flat_out(c);
-  double* R = c.add("R_WB", {3, 3});
-  double* euler = c.add("euler_zxy", {3});
-  double* quat = c.add("quaternion_wxyz", {4});
-  double* w = c.add("omega_B", {3});
-  double* wd = c.add("omega_dot_B", {3});
-  double* wdd = c.add("omega_ddot_B", {3});
-  double* u1 = c.add("thrust");
-  double* u1d = c.add("thrust_rate");
-  double* u1dd = c.add("thrust_acceleration");
-  double* u1ddd = c.add("thrust_jerk");
-  double* u2 = c.add("moment_B", {3});
-  double* u2d = c.add("moment_rate_B", {3});
-  double* F = c.add("rotor_forces", {nr});
-  double* Fd = c.add("rotor_force_rates", {nr});
-  double* ws = c.add("rotor_speeds", {nr});
-  double* wsd = c.add("rotor_speed_rates", {nr});
-  bool* negative = c.add_bool("negative_rotor_force");
-  std::int32_t* kinds = policy == OnSingular::kFlag ? c.add_int("singularity") : nullptr;
+  double* R = nullptr;
+  c.add("R_WB", R, {3, 3});
+  double* euler = nullptr;
+  c.add("euler_zxy", euler, {3});
+  double* quat = nullptr;
+  c.add("quaternion_wxyz", quat, {4});
+  double* w = nullptr;
+  c.add("omega_B", w, {3});
+  double* wd = nullptr;
+  c.add("omega_dot_B", wd, {3});
+  double* wdd = nullptr;
+  c.add("omega_ddot_B", wdd, {3});
+  double* u1 = nullptr;
+  c.add("thrust", u1);
+  double* u1d = nullptr;
+  c.add("thrust_rate", u1d);
+  double* u1dd = nullptr;
+  c.add("thrust_acceleration", u1dd);
+  double* u1ddd = nullptr;
+  c.add("thrust_jerk", u1ddd);
+  double* u2 = nullptr;
+  c.add("moment_B", u2, {3});
+  double* u2d = nullptr;
+  c.add("moment_rate_B", u2d, {3});
+  double* F = nullptr;
+  c.add("rotor_forces", F, {nr});
+  double* Fd = nullptr;
+  c.add("rotor_force_rates", Fd, {nr});
+  double* ws = nullptr;
+  c.add("rotor_speeds", ws, {nr});
+  double* wsd = nullptr;
+  c.add("rotor_speed_rates", wsd, {nr});
+  bool* negative = nullptr;
+  c.add("negative_rotor_force", negative);
+  std::int32_t* kinds = nullptr;
+  if (policy == OnSingular::kFlag) c.add("singularity", kinds);
+  c.allocate(out);
   flatness::FlatState s;
   run_batch(
       n, c.single(), policy, kinds,
@@ -315,22 +338,33 @@ py::dict flat_state_batch(const model::Vehicle& vehicle, const py::object& flat,
 
 py::dict flat_inputs_batch(const model::Vehicle& vehicle, const py::object& flat,
                            const py::object& t, const std::string& on_singular,
-                           double thrust_tolerance, double heading_tolerance) {
+                           double thrust_tolerance, double heading_tolerance,
+                           const py::object& out) {
   const OnSingular policy = on_singular_argument(on_singular);
   const flatness::SingularityTolerance tol = tolerance_of(thrust_tolerance, heading_tolerance);
   const FlatSamples samples(flat, t);
   const py::ssize_t n = samples.size();
   const py::ssize_t nr = vehicle.rotor_count();
   Columns c(n, samples.single());
-  double* R = c.add("R_WB", {3, 3});
-  double* w = c.add("omega_B", {3});
-  double* wd = c.add("omega_dot_B", {3});
-  double* u1 = c.add("thrust");
-  double* u1d = c.add("thrust_rate");
-  double* u1dd = c.add("thrust_acceleration");
-  double* u2 = c.add("moment_B", {3});
-  double* F = c.add("rotor_forces", {nr});
-  std::int32_t* kinds = policy == OnSingular::kFlag ? c.add_int("singularity") : nullptr;
+  double* R = nullptr;
+  c.add("R_WB", R, {3, 3});
+  double* w = nullptr;
+  c.add("omega_B", w, {3});
+  double* wd = nullptr;
+  c.add("omega_dot_B", wd, {3});
+  double* u1 = nullptr;
+  c.add("thrust", u1);
+  double* u1d = nullptr;
+  c.add("thrust_rate", u1d);
+  double* u1dd = nullptr;
+  c.add("thrust_acceleration", u1dd);
+  double* u2 = nullptr;
+  c.add("moment_B", u2, {3});
+  double* F = nullptr;
+  c.add("rotor_forces", F, {nr});
+  std::int32_t* kinds = nullptr;
+  if (policy == OnSingular::kFlag) c.add("singularity", kinds);
+  c.allocate(out);
   flatness::FlatInputs s;
   run_batch(
       n, c.single(), policy, kinds,
@@ -382,7 +416,8 @@ const std::vector<std::string> kFlatStateOnlyKeys = {"acceleration",
                                                      "singularity"};
 
 py::dict flat_output_batch(const model::Vehicle& vehicle, const py::dict& state,
-                           const std::string& on_singular, double heading_tolerance) {
+                           const std::string& on_singular, double heading_tolerance,
+                           const py::object& out) {
   const OnSingular policy = on_singular_argument(on_singular);
   const flatness::SingularityTolerance tol = tolerance_of(1e-9, heading_tolerance);
   // R_WB is (3, 3) or (n, 3, 3); the other keys are rows or numbers.
@@ -420,8 +455,10 @@ py::dict flat_output_batch(const model::Vehicle& vehicle, const py::dict& state,
   const double* time = in.number("time");
   const py::ssize_t n = in.size();
   Columns c(n, in.single());
-  FlatOutputColumns out(c);
-  std::int32_t* kinds = policy == OnSingular::kFlag ? c.add_int("singularity") : nullptr;
+  FlatOutputColumns flat_out(c);
+  std::int32_t* kinds = nullptr;
+  if (policy == OnSingular::kFlag) c.add("singularity", kinds);
+  c.allocate(out);
   run_batch(
       n, c.single(), policy, kinds,
       [&](py::ssize_t k, double& t) {
@@ -438,16 +475,17 @@ py::dict flat_output_batch(const model::Vehicle& vehicle, const py::dict& state,
         t = s.time;
         FlatOutput f;
         const Singularity r = flatness::flat_output_from_state(s, vehicle, f, tol);
-        if (r == Singularity::kNone) out.put(k, f);
+        if (r == Singularity::kNone) flat_out.put(k, f);
         return r;
       },
-      [&](py::ssize_t k) { out.put(k, FlatOutput{}); });
+      [&](py::ssize_t k) { flat_out.put(k, FlatOutput{}); });
   return c.finish();
 }
 
 // Planar: flat outputs (y, z) through snap, from a 2-D trajectory or a dict of (n, 2) arrays.
 py::dict planar_flat_state_batch(const model::PlanarParams& params, const py::object& flat,
-                                 const py::object& t, const std::string& on_singular) {
+                                 const py::object& t, const std::string& on_singular,
+                                 const py::object& out) {
   const OnSingular policy = on_singular_argument(on_singular);
   std::vector<flatness::PlanarFlatOutput> in;
   bool single = false;
@@ -498,8 +536,10 @@ py::dict planar_flat_state_batch(const model::PlanarParams& params, const py::ob
   const char* names[11] = {"y",        "z",  "phi",    "y_dot",   "z_dot", "phi_dot",
                            "phi_ddot", "u1", "u1_dot", "u1_ddot", "u2"};
   std::array<double*, 11> col{};
-  for (int i = 0; i < 11; ++i) col[static_cast<std::size_t>(i)] = c.add(names[i]);
-  std::int32_t* kinds = policy == OnSingular::kFlag ? c.add_int("singularity") : nullptr;
+  for (std::size_t i = 0; i < 11; ++i) c.add(names[i], col[i]);
+  std::int32_t* kinds = nullptr;
+  if (policy == OnSingular::kFlag) c.add("singularity", kinds);
+  c.allocate(out);
   run_batch(
       n, c.single(), policy, kinds,
       [&](py::ssize_t k, double& time) {
@@ -520,7 +560,8 @@ py::dict planar_flat_state_batch(const model::PlanarParams& params, const py::ob
   return c.finish();
 }
 
-py::dict planar_flat_output_batch(const model::PlanarParams& params, const py::dict& state) {
+py::dict planar_flat_output_batch(const model::PlanarParams& params, const py::dict& state,
+                                  const py::object& out) {
   const SampleDict d(state, "state", {}, 1,
                      {"time", "y", "z", "phi", "y_dot", "z_dot", "phi_dot", "phi_ddot", "u1",
                       "u1_dot", "u1_ddot", "u2"},
@@ -532,10 +573,12 @@ py::dict planar_flat_output_batch(const model::PlanarParams& params, const py::d
   const double* time = d.number("time");
   const py::ssize_t n = d.size();
   Columns c(n, d.single());
-  double* t_out = c.add("time");
+  double* t_out = nullptr;
+  c.add("time", t_out);
   const char* names[5] = {"position", "velocity", "acceleration", "jerk", "snap"};
   std::array<double*, 5> col{};
-  for (std::size_t i = 0; i < 5; ++i) col[i] = c.add(names[i], {2});
+  for (std::size_t i = 0; i < 5; ++i) c.add(names[i], col[i], {2});
+  c.allocate(out);
   {
     py::gil_scoped_release release;
     for (py::ssize_t k = 0; k < n; ++k) {
@@ -560,15 +603,47 @@ py::dict planar_flat_output_batch(const model::PlanarParams& params, const py::d
   return c.finish();
 }
 
-py::dict flat_outputs_of(const PiecewisePolynomial& trajectory, const py::object& t) {
+py::dict flat_outputs_of(const PiecewisePolynomial& trajectory, const py::object& t,
+                         const py::object& out) {
   const FlatSamples samples(py::cast(trajectory, py::return_value_policy::reference), t);
   Columns c(samples.size(), samples.single());
-  FlatOutputColumns out(c);
+  FlatOutputColumns flat_out(c);
+  c.allocate(out);
   {
     py::gil_scoped_release release;
-    for (py::ssize_t k = 0; k < samples.size(); ++k) out.put(k, samples.at(k));
+    for (py::ssize_t k = 0; k < samples.size(); ++k) flat_out.put(k, samples.at(k));
   }
   return c.finish();
+}
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// For bench/python_bindings.py: the library's flat_state over the same samples as a batch
+// call, looped in C++ (the inputs gathered into a std::vector first, one FlatState reused,
+// as a C++ caller would), best CPU ns per sample of `repeat` loops: the batch call's own
+// time set against it in one process, on one machine state.
+double time_flat_state_loop(const model::Vehicle& vehicle, const py::object& flat, int repeat) {
+  const FlatSamples samples(flat, py::none());
+  std::vector<FlatOutput> in(static_cast<std::size_t>(samples.size()));
+  for (py::ssize_t k = 0; k < samples.size(); ++k) in[static_cast<std::size_t>(k)] = samples.at(k);
+  if (in.empty() || repeat < 1) throw InputError("flat", "needs samples and repeat >= 1");
+  py::gil_scoped_release release;
+  flatness::FlatState s;
+  volatile double sink = 0.0;
+  double best = std::numeric_limits<double>::infinity();
+  for (int r = 0; r < repeat; ++r) {
+    const double start = cpu_seconds();
+    for (const FlatOutput& f : in) {
+      (void)flatness::flat_state(f, vehicle, s);
+      sink = sink + s.rotor_forces[0];
+    }
+    best = std::min(best, cpu_seconds() - start);
+  }
+  return best / static_cast<double>(in.size()) * 1e9;
 }
 
 flatness::FeasibilityOptions feasibility_options(double time_resolution, double tolerance,
@@ -660,23 +735,28 @@ void bind_flatness(py::module_& m) {
 
   m.def("sample_flat_output", &flatness::sample_flat_output, py::arg("trajectory"), py::arg("t"),
         "The flat outputs of a 3-D (yaw 0) or 4-D trajectory at time t");
-  m.def("flat_outputs", &flat_outputs_of, py::arg("trajectory"), py::arg("t"),
+  m.def("flat_outputs", &flat_outputs_of, py::arg("trajectory"), py::arg("t"), py::kw_only(),
+        py::arg("out") = py::none(),
         "The flat outputs at an array of times: dict of time (n,), position ... crackle (n, 3), "
         "yaw ... yaw_jerk (n,)");
   // The same as a method of Trajectory.
   auto trajectory_class =
       py::reinterpret_borrow<py::class_<PiecewisePolynomial>>(m.attr("Trajectory"));
-  trajectory_class.def("flat_outputs", &flat_outputs_of, py::arg("t"),
+  trajectory_class.def("flat_outputs", &flat_outputs_of, py::arg("t"), py::kw_only(),
+                       py::arg("out") = py::none(),
                        "The flat outputs at times t (see flatflight.flat_outputs)");
 
   const char* batch_doc_tail =
       " Samples: (trajectory, t) with t a number or an array of times, or a dict of sample "
       "arrays named as FlatOutput's fields (missing ones zero), or one FlatOutput. "
       "on_singular='raise' raises SingularityError naming the first singular sample; 'flag' "
-      "zeroes its row and adds a 'singularity' column (Singularity codes).";
+      "zeroes its row and adds a 'singularity' column (Singularity codes). out: a previous "
+      "result of the same call (a dict of arrays of the same shapes) to write into instead of "
+      "fresh arrays; returned.";
   m.def("flat_state", &flat_state_batch, py::arg("vehicle"), py::arg("flat"),
         py::arg("t") = py::none(), py::kw_only(), py::arg("on_singular") = "raise",
         py::arg("thrust_tolerance") = 1e-9, py::arg("heading_tolerance") = 1e-9,
+        py::arg("out") = py::none(),
         (std::string("The full forward flatness map [MK11]: the flat outputs and R_WB (n, 3, 3), "
                      "euler_zxy (roll, pitch, yaw), quaternion_wxyz, omega_B, omega_dot_B, "
                      "omega_ddot_B (body frame, rad/s...), thrust u1 and three derivatives (N, "
@@ -687,6 +767,7 @@ void bind_flatness(py::module_& m) {
   m.def("flat_inputs", &flat_inputs_batch, py::arg("vehicle"), py::arg("flat"),
         py::arg("t") = py::none(), py::kw_only(), py::arg("on_singular") = "raise",
         py::arg("thrust_tolerance") = 1e-9, py::arg("heading_tolerance") = 1e-9,
+        py::arg("out") = py::none(),
         (std::string("The lean forward map (what a controller and the rotors need): R_WB, "
                      "omega_B, omega_dot_B, thrust, thrust_rate, thrust_acceleration, moment_B, "
                      "rotor_forces (unsaturated).") +
@@ -694,16 +775,23 @@ void bind_flatness(py::module_& m) {
             .c_str());
   m.def("flat_output_from_state", &flat_output_batch, py::arg("vehicle"), py::arg("state"),
         py::kw_only(), py::arg("on_singular") = "raise", py::arg("heading_tolerance") = 1e-9,
+        py::arg("out") = py::none(),
         "The inverse flatness map: from a dict of R_WB (n, 3, 3), omega_B, moment_B (n, 3), "
         "thrust, thrust_rate, thrust_acceleration (n,) and optionally time, position, velocity, "
         "the flat outputs through snap and yaw through yaw_acceleration (yaw in (-pi, pi]). "
         "flat_state's whole dict is accepted. Singular where b3 is horizontal (yaw_unobservable).");
+  m.def("_time_flat_state_loop", &time_flat_state_loop, py::arg("vehicle"), py::arg("flat"),
+        py::arg("repeat") = 5,
+        "Benchmark aid: best CPU ns per sample of flatness::flat_state looped in C++ over the "
+        "samples of a dict (as flat_state takes), for bench/python_bindings.py");
   m.def("planar_flat_state", &planar_flat_state_batch, py::arg("params"), py::arg("flat"),
         py::arg("t") = py::none(), py::kw_only(), py::arg("on_singular") = "raise",
+        py::arg("out") = py::none(),
         "The planar (y-z) flatness map: from a 2-D trajectory (y, z) at times t or a dict of "
         "position ... snap (n, 2), the state y, z, phi, rates, phi_ddot, u1 with two "
         "derivatives and u2 (dict of (n,) arrays). Singular in free fall.");
   m.def("planar_flat_output", &planar_flat_output_batch, py::arg("params"), py::arg("state"),
+        py::kw_only(), py::arg("out") = py::none(),
         "The inverse planar map: from a dict of y, z, phi, y_dot, z_dot, phi_dot, phi_ddot, u1, "
         "u1_dot, u1_ddot, u2 (n,), the flat outputs position ... snap (n, 2)");
 
@@ -761,17 +849,19 @@ void bind_flatness(py::module_& m) {
       .def("at", &flatness::SinusoidalReference::at, py::arg("t"))
       .def(
           "flat_outputs",
-          [](const flatness::SinusoidalReference& r, const py::object& t) {
+          [](const flatness::SinusoidalReference& r, const py::object& t, const py::object& out) {
             const Times ts = checked_times(t, "t");
             Columns c(ts.size(), ts.single);
-            FlatOutputColumns out(c);
+            FlatOutputColumns flat_out(c);
+            c.allocate(out);
             {
               py::gil_scoped_release release;
-              for (py::ssize_t k = 0; k < ts.size(); ++k) out.put(k, r.at(ts[k]));
+              for (py::ssize_t k = 0; k < ts.size(); ++k) flat_out.put(k, r.at(ts[k]));
             }
             return c.finish();
           },
-          py::arg("t"), "The flat outputs at times t, as flatflight.flat_outputs")
+          py::arg("t"), py::kw_only(), py::arg("out") = py::none(),
+          "The flat outputs at times t, as flatflight.flat_outputs")
       .def("__repr__", [](const flatness::SinusoidalReference& r) {
         return "<flatflight.SinusoidalReference '" + r.name + "', period " + repr_number(r.period) +
                " s>";

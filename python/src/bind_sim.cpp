@@ -218,20 +218,35 @@ struct TrialOutcomes {
 py::dict outcomes_dict(const TrialOutcomes& t) {
   const auto n = static_cast<py::ssize_t>(t.outcomes.size());
   Columns c(n, false);
-  double* angle = c.add("angle");
-  double* omega = c.add("omega_norm");
-  bool* converged = c.add_bool("converged");
-  bool* diverged = c.add_bool("diverged");
-  double* final_attitude = c.add("final_attitude_error");
-  double* final_position = c.add("final_position_error");
-  double* psi = c.add("psi");
-  double* e_omega = c.add("e_omega_squared");
-  bool* tracking = c.add_bool("tracking_guaranteed");
-  bool* attitude = c.add_bool("attitude_guaranteed");
-  double* tracking_rate = c.add("tracking_rate_margin");
-  double* attitude_rate = c.add("attitude_rate_margin");
-  double* tracking_energy = c.add("tracking_energy_margin");
-  double* attitude_energy = c.add("attitude_energy_margin");
+  double* angle = nullptr;
+  c.add("angle", angle);
+  double* omega = nullptr;
+  c.add("omega_norm", omega);
+  bool* converged = nullptr;
+  c.add("converged", converged);
+  bool* diverged = nullptr;
+  c.add("diverged", diverged);
+  double* final_attitude = nullptr;
+  c.add("final_attitude_error", final_attitude);
+  double* final_position = nullptr;
+  c.add("final_position_error", final_position);
+  double* psi = nullptr;
+  c.add("psi", psi);
+  double* e_omega = nullptr;
+  c.add("e_omega_squared", e_omega);
+  bool* tracking = nullptr;
+  c.add("tracking_guaranteed", tracking);
+  bool* attitude = nullptr;
+  c.add("attitude_guaranteed", attitude);
+  double* tracking_rate = nullptr;
+  c.add("tracking_rate_margin", tracking_rate);
+  double* attitude_rate = nullptr;
+  c.add("attitude_rate_margin", attitude_rate);
+  double* tracking_energy = nullptr;
+  c.add("tracking_energy_margin", tracking_energy);
+  double* attitude_energy = nullptr;
+  c.add("attitude_energy_margin", attitude_energy);
+  c.allocate();
   for (py::ssize_t k = 0; k < n; ++k) {
     const sim::TrialOutcome& o = t.outcomes[static_cast<std::size_t>(k)];
     angle[k] = o.angle;
@@ -254,11 +269,17 @@ py::dict outcomes_dict(const TrialOutcomes& t) {
 
 py::dict bins_dict(const std::vector<sim::BinnedFraction>& bins) {
   Columns c(static_cast<py::ssize_t>(bins.size()), false);
-  double* lower = c.add("lower");
-  double* upper = c.add("upper");
-  double* trials = c.add("trials");
-  double* converged = c.add("converged");
-  double* fraction = c.add("fraction");
+  double* lower = nullptr;
+  c.add("lower", lower);
+  double* upper = nullptr;
+  c.add("upper", upper);
+  double* trials = nullptr;
+  c.add("trials", trials);
+  double* converged = nullptr;
+  c.add("converged", converged);
+  double* fraction = nullptr;
+  c.add("fraction", fraction);
+  c.allocate();
   for (std::size_t i = 0; i < bins.size(); ++i) {
     lower[i] = bins[i].lower;
     upper[i] = bins[i].upper;
@@ -529,7 +550,8 @@ void bind_sim(py::module_& m) {
       py::arg("restitution") = 0.5, py::arg("max_position") = 1e4, py::arg("max_speed") = 1e3,
       py::arg("max_body_rate") = 1e4,
       "Simulate agents together (physics at physics_dt, each controller at its rate with a "
-      "zero-order hold, rigid-body contact between the airframes and with the ground, impulses); divergence stops the run and is reported");
+      "zero-order hold, rigid-body contact between the airframes and with the ground, impulses); "
+      "divergence stops the run and is reported");
 
   // Monte Carlo.
   py::class_<sim::ConvergenceCriterion>(
@@ -597,7 +619,8 @@ void bind_sim(py::module_& m) {
         d["omega_B"] = w;
         return d;
       },
-      py::arg("options"), "The trials' initial R_WB (n, 3, 3) and omega_B (n, 3), drawn from options.seed");
+      py::arg("options"),
+      "The trials' initial R_WB (n, 3, 3) and omega_B (n, 3), drawn from options.seed");
 
   py::class_<TrialOutcomes>(m, "TrialOutcomes", "The outcomes of a basin study, one per trial")
       .def("__len__", [](const TrialOutcomes& t) { return t.outcomes.size(); })

@@ -158,23 +158,43 @@ namespace flatflight::python {
 
 namespace flatflight::python {
 
-// Named output arrays of n samples, filled through raw pointers (with the GIL released),
-// then handed back as a dict. For one sample (single) the leading axis is dropped: a
-// column of numbers becomes a float, an (n, 3) column a (3,) array.
+// Named output arrays of n samples, declared first, then made at once by allocate() and
+// filled through raw pointers (with the GIL released), then handed back as a dict. For one
+// sample (single) the leading axis is dropped: a column of numbers becomes a float, an (n, 3)
+// column a (3,) array.
+//
+// Fresh columns are views into one block (not one allocation each): a batch of 10^5 samples
+// writes tens of MB, and fresh pages cost a page fault each (4 KiB pages: about 9 us per
+// fault in a VM, 8x the flatness map itself). A block of 2 MiB or more is mapped with
+// transparent huge pages advised and, once freed, kept for the next call of a similar size;
+// every column keeps the block alive. allocate(out) writes into the caller's arrays instead.
 class Columns {
  public:
   Columns(py::ssize_t n, bool single) : n_(n), single_(single) {}
   py::ssize_t size() const { return n_; }
   bool single() const { return single_; }
-  // A float64 column of shape (n, *item); returns its first number.
-  double* add(const std::string& name, std::initializer_list<py::ssize_t> item = {});
-  bool* add_bool(const std::string& name);
-  std::int32_t* add_int(const std::string& name);
+  // A float64 column of shape (n, *item); `data` is set by allocate().
+  void add(const std::string& name, double*& data, std::initializer_list<py::ssize_t> item = {});
+  void add(const std::string& name, bool*& data);
+  void add(const std::string& name, std::int32_t*& data);
+  // Makes every declared column: fresh (out is None) or the arrays of the dict `out`, which
+  // must hold exactly the declared names, each a writeable C-contiguous array of the
+  // column's dtype and shape (InputError("out.<name>") otherwise; one sample refuses out).
+  void allocate(const py::object& out = py::none());
   py::dict finish() const;
 
  private:
+  struct Spec {
+    std::string name;
+    char kind;  // 'f' float64, 'b' bool, 'i' int32
+    std::vector<py::ssize_t> shape;
+    void** data;
+  };
+  void declare(const std::string& name, char kind, std::initializer_list<py::ssize_t> item,
+               void** data);
   py::ssize_t n_;
   bool single_;
+  std::vector<Spec> specs_;
   std::vector<std::pair<std::string, py::array>> columns_;
 };
 

@@ -1,5 +1,9 @@
 // numpy <-> Eigen conversions with checked shapes and values (bindings.hpp).
+#include <sys/mman.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <sstream>
 
@@ -23,8 +27,24 @@ Array as_float64(const py::handle& value, const std::string& field) {
                               std::string(py::str(py::type::of(value).attr("__name__"))));
 }
 
+// True when every entry is finite, in one branch-free pass the compiler vectorizes: x * 0 is
+// (+-)0 for a finite x and NaN for an infinite or NaN one; eight lanes of sums, since a
+// single floating-point sum may not be reordered.
+bool all_finite(const double* d, py::ssize_t n) {
+  double lane[8] = {};
+  py::ssize_t i = 0;
+  for (; i + 8 <= n; i += 8) {
+    for (int j = 0; j < 8; ++j) lane[j] += d[i + j] * 0.0;
+  }
+  double sum = 0.0;
+  for (; i < n; ++i) sum += d[i] * 0.0;
+  for (const double l : lane) sum += l;
+  return sum == 0.0;
+}
+
 void require_all_finite(const Array& a, const std::string& field) {
   const double* d = a.data();
+  if (all_finite(d, a.size())) return;
   for (py::ssize_t i = 0; i < a.size(); ++i) {
     if (!std::isfinite(d[i])) {
       if (a.ndim() == 0) throw InputError(field, "must be a finite number");
@@ -233,27 +253,159 @@ std::string repr_vector(const Eigen::Ref<const Eigen::VectorXd>& v) {
 
 namespace flatflight::python {
 
-double* Columns::add(const std::string& name, std::initializer_list<py::ssize_t> item) {
+namespace {
+
+// Output blocks of kLargeBlock bytes or more: anonymous mappings with huge pages advised (a
+// fresh 64 MiB block costs 32 faults instead of 16384), and one freed block kept for the next
+// call that needs between half of it and all of it. Taken and given back under the GIL (the
+// capsule's destructor runs under it), so the cache needs no lock.
+constexpr std::size_t kLargeBlock = std::size_t{2} << 20;
+
+struct Block {
+  void* data = nullptr;
+  std::size_t bytes = 0;
+};
+Block cached_block;
+
+Block take_block(std::size_t bytes) {
+  bytes = (bytes + kLargeBlock - 1) / kLargeBlock * kLargeBlock;
+  if (cached_block.data) {
+    Block b = cached_block;
+    cached_block = {};
+    if (b.bytes >= bytes && b.bytes / 2 <= bytes) return b;
+    munmap(b.data, b.bytes);
+  }
+  void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  if (p == MAP_FAILED) throw std::bad_alloc();
+  // Advice only: without transparent huge pages the block still works, with 4 KiB faults.
+  (void)madvise(p, bytes, MADV_HUGEPAGE);
+  return {p, bytes};
+}
+
+void give_block(Block b) {
+  if (cached_block.data) munmap(cached_block.data, cached_block.bytes);
+  cached_block = b;
+}
+
+std::size_t item_bytes(char kind) {
+  return kind == 'f' ? sizeof(double) : kind == 'i' ? sizeof(std::int32_t) : sizeof(bool);
+}
+
+py::dtype dtype_of(char kind) {
+  return kind == 'f'   ? py::dtype::of<double>()
+         : kind == 'i' ? py::dtype::of<std::int32_t>()
+                       : py::dtype::of<bool>();
+}
+
+std::string shape_of(const std::vector<py::ssize_t>& shape) {
+  std::string s = "(";
+  for (std::size_t k = 0; k < shape.size(); ++k) s += (k ? ", " : "") + std::to_string(shape[k]);
+  return s + (shape.size() == 1 ? ",)" : ")");
+}
+
+}  // namespace
+
+void Columns::declare(const std::string& name, char kind, std::initializer_list<py::ssize_t> item,
+                      void** data) {
   std::vector<py::ssize_t> shape{n_};
   shape.insert(shape.end(), item.begin(), item.end());
-  Array a(shape);
-  double* p = a.mutable_data();
-  columns_.emplace_back(name, std::move(a));
-  return p;
+  specs_.push_back({name, kind, std::move(shape), data});
 }
 
-bool* Columns::add_bool(const std::string& name) {
-  BoolArray a(n_);
-  bool* p = a.mutable_data();
-  columns_.emplace_back(name, std::move(a));
-  return p;
+void Columns::add(const std::string& name, double*& data, std::initializer_list<py::ssize_t> item) {
+  declare(name, 'f', item, reinterpret_cast<void**>(&data));
 }
 
-std::int32_t* Columns::add_int(const std::string& name) {
-  py::array_t<std::int32_t> a(n_);
-  std::int32_t* p = a.mutable_data();
-  columns_.emplace_back(name, std::move(a));
-  return p;
+void Columns::add(const std::string& name, bool*& data) {
+  declare(name, 'b', {}, reinterpret_cast<void**>(&data));
+}
+
+void Columns::add(const std::string& name, std::int32_t*& data) {
+  declare(name, 'i', {}, reinterpret_cast<void**>(&data));
+}
+
+void Columns::allocate(const py::object& out) {
+  columns_.clear();
+  if (!out.is_none()) {
+    if (single_) throw InputError("out", "applies to arrays of samples, not to one sample");
+    if (!py::isinstance<py::dict>(out)) {
+      throw InputError("out", "must be a dict of arrays (a previous result of the same call)");
+    }
+    const auto d = out.cast<py::dict>();
+    std::string names;
+    for (const Spec& s : specs_) names += (names.empty() ? "" : ", ") + s.name;
+    for (const auto& [key, value] : d) {
+      const std::string k = py::str(key);
+      bool known = false;
+      for (const Spec& s : specs_) known = known || s.name == k;
+      if (!known) throw InputError("out." + k, "is not an output of this call (" + names + ")");
+    }
+    for (const Spec& s : specs_) {
+      const std::string field = "out." + s.name;
+      if (!d.contains(s.name)) throw InputError(field, "is required (outputs: " + names + ")");
+      const py::object value = d[py::str(s.name)];
+      if (!py::isinstance<py::array>(value)) throw InputError(field, "must be a numpy array");
+      auto a = value.cast<py::array>();
+      const bool shape_ok = a.ndim() == static_cast<py::ssize_t>(s.shape.size()) &&
+                            std::equal(s.shape.begin(), s.shape.end(), a.shape());
+      const bool dtype_ok = s.kind == 'f'   ? py::isinstance<py::array_t<double>>(a)
+                            : s.kind == 'i' ? py::isinstance<py::array_t<std::int32_t>>(a)
+                                            : py::isinstance<py::array_t<bool>>(a);
+      if (!dtype_ok || !shape_ok) {
+        throw InputError(field, "must be a " + std::string(py::str(dtype_of(s.kind))) +
+                                    " array of shape " + shape_of(s.shape) + ", got " +
+                                    std::string(py::str(a.dtype())) + " " + shape_text(a));
+      }
+      if (!(a.flags() & py::array::c_style) || !a.writeable()) {
+        throw InputError(field, "must be writeable and C-contiguous");
+      }
+      *s.data = a.mutable_data();
+      columns_.emplace_back(s.name, std::move(a));
+    }
+    return;
+  }
+  if (single_) {
+    // One sample: small arrays of its own per column (no block to keep alive).
+    for (const Spec& s : specs_) {
+      py::array a(dtype_of(s.kind), s.shape);
+      *s.data = a.mutable_data();
+      columns_.emplace_back(s.name, std::move(a));
+    }
+    return;
+  }
+  // One block, each column at a 64-byte boundary (a cache line).
+  std::vector<std::size_t> offsets;
+  std::size_t bytes = 0;
+  for (const Spec& s : specs_) {
+    std::size_t size = item_bytes(s.kind);
+    for (const py::ssize_t e : s.shape) size *= static_cast<std::size_t>(e);
+    offsets.push_back(bytes);
+    bytes += (size + 63) / 64 * 64;
+  }
+  py::object base;
+  char* data = nullptr;
+  if (bytes >= kLargeBlock) {
+    const Block b = take_block(bytes);
+    auto* owned = new Block(b);
+    base = py::capsule(owned, [](void* p) {
+      auto* block = static_cast<Block*>(p);
+      give_block(*block);
+      delete block;
+    });
+    data = static_cast<char*>(b.data);
+  } else {
+    // Small: numpy's own allocation (malloc reuses its memory); 64 spare bytes to align.
+    py::array_t<std::uint8_t> a(static_cast<py::ssize_t>(bytes + 64));
+    const auto address = reinterpret_cast<std::uintptr_t>(a.mutable_data());
+    data = reinterpret_cast<char*>(a.mutable_data()) + ((64 - address % 64) % 64);
+    base = std::move(a);
+  }
+  for (std::size_t i = 0; i < specs_.size(); ++i) {
+    const Spec& s = specs_[i];
+    void* p = data + offsets[i];
+    *s.data = p;
+    columns_.emplace_back(s.name, py::array(dtype_of(s.kind), s.shape, p, base));
+  }
 }
 
 py::dict Columns::finish() const {
@@ -262,7 +414,15 @@ py::dict Columns::finish() const {
     if (!single_) {
       d[py::str(name)] = a;
     } else if (a.ndim() == 1) {
-      d[py::str(name)] = a.attr("item")(0);  // a Python float, bool or int
+      // A Python float, bool or int.
+      const void* p = a.data();
+      if (py::isinstance<py::array_t<double>>(a)) {
+        d[py::str(name)] = py::float_(*static_cast<const double*>(p));
+      } else if (py::isinstance<py::array_t<bool>>(a)) {
+        d[py::str(name)] = py::bool_(*static_cast<const bool*>(p));
+      } else {
+        d[py::str(name)] = py::int_(*static_cast<const std::int32_t*>(p));
+      }
     } else {
       d[py::str(name)] = a[py::int_(0)];
     }
