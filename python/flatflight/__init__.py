@@ -103,6 +103,3 @@ def simulate_open_loop(
     out.update(diverged=result.diverged, message=result.message)
     return out
 
-
-# The scenario runner's bindings (python/src/bind_scenario.cpp) join here through `_core`
-# once that module lands: nothing in this file needs to change for them.

@@ -37,6 +37,7 @@ void bind_control(py::module_& m);
 void bind_planning(py::module_& m);
 void bind_sim(py::module_& m);
 void bind_io(py::module_& m);
+void bind_scenario(py::module_& m);
 
 // ---- from Python -------------------------------------------------------------------------
 

@@ -22,4 +22,5 @@ PYBIND11_MODULE(_core, m) {
   ffp::bind_planning(m);
   ffp::bind_sim(m);
   ffp::bind_io(m);
+  ffp::bind_scenario(m);
 }

@@ -5,9 +5,10 @@ import sys
 
 import pytest
 
-EXAMPLES = ["plan_waypoints", "fly_window", "basin_study", "crazyflie_export"]
+EXAMPLES = ["plan_waypoints", "fly_window", "basin_study", "crazyflie_export", "scenario_phases"]
 OUTPUTS = {"plan_waypoints": "plan_waypoints.png", "fly_window": "fly_window.png",
-           "basin_study": "basin_study.png", "crazyflie_export": "figure8.csv"}
+           "basin_study": "basin_study.png", "crazyflie_export": "figure8.csv",
+           "scenario_phases": "scenario_phases.png"}
 
 
 def test_every_example_is_tested(source_dir):
