@@ -176,7 +176,8 @@ class FlatSamples {
   bool single_ = false;
 };
 
-// Writes FlatOutputs into columns named as its fields.
+// Writes FlatOutputs into columns named as its fields. The column structs below hold the
+// pointers Columns::allocate sets: never const (allocate writes them after construction).
 struct FlatOutputColumns {
   explicit FlatOutputColumns(Columns& c) {
     c.add("time", time);
@@ -216,18 +217,21 @@ flatness::SingularityTolerance tolerance_of(double thrust, double heading) {
   return {thrust, heading};
 }
 
-// Runs map(k, out_row) -> Singularity over the samples with the GIL released; at the first
-// singular sample either raises (after re-taking the GIL) or, flagging, zeroes that row
-// through zero(k) and records the kind.
+// Makes the declared columns of `c` (with a 'singularity' column when flagging; into `out`
+// when given), runs map(k, time) -> Singularity over the samples with the GIL released and
+// returns the dict. At the first singular sample it either raises (after re-taking the GIL)
+// or, flagging, zeroes that row through zero(k) and records the kind.
 template <class Map, class Zero>
-void run_batch(py::ssize_t n, bool single, OnSingular policy, std::int32_t* kinds, Map map,
-               Zero zero) {
+py::dict run_batch(Columns& c, OnSingular policy, const py::object& out, Map map, Zero zero) {
+  std::int32_t* kinds = nullptr;
+  if (policy == OnSingular::kFlag) c.add("singularity", kinds);
+  c.allocate(out);
   py::ssize_t failed = -1;
   Singularity failed_kind = Singularity::kNone;
   double failed_time = 0.0;
   {
     py::gil_scoped_release release;
-    for (py::ssize_t k = 0; k < n; ++k) {
+    for (py::ssize_t k = 0; k < c.size(); ++k) {
       double time = 0.0;
       const Singularity s = map(k, time);
       if (kinds) kinds[k] = static_cast<std::int32_t>(s);
@@ -241,8 +245,87 @@ void run_batch(py::ssize_t n, bool single, OnSingular policy, std::int32_t* kind
       zero(k);
     }
   }
-  if (failed >= 0) raise_singularity(failed_kind, failed_time, single ? -1 : failed);
+  if (failed >= 0) raise_singularity(failed_kind, failed_time, c.single() ? -1 : failed);
+  return c.finish();
 }
+
+// The columns of the lean map, which the full map returns too (FlatInputs and FlatState name
+// them alike): R_WB, omega_B, omega_dot_B, thrust and two derivatives, moment_B, rotor_forces.
+struct InputColumns {
+  InputColumns(Columns& c, py::ssize_t rotors) : nr(rotors) {
+    c.add("R_WB", R, {3, 3});
+    c.add("omega_B", w, {3});
+    c.add("omega_dot_B", wd, {3});
+    c.add("thrust", u1);
+    c.add("thrust_rate", u1d);
+    c.add("thrust_acceleration", u1dd);
+    c.add("moment_B", u2, {3});
+    c.add("rotor_forces", F, {nr});
+  }
+  template <class S>
+  void put(py::ssize_t k, const S& s) const {
+    put_matrix(s.R_WB, R + 9 * k);
+    put3(s.omega_B, w + 3 * k);
+    put3(s.omega_dot_B, wd + 3 * k);
+    u1[k] = s.thrust;
+    u1d[k] = s.thrust_rate;
+    u1dd[k] = s.thrust_acceleration;
+    put3(s.moment_B, u2 + 3 * k);
+    for (py::ssize_t i = 0; i < nr; ++i) F[nr * k + i] = s.rotor_forces[i];
+  }
+  void zero(py::ssize_t k) const {
+    std::fill(R + 9 * k, R + 9 * k + 9, 0.0);
+    for (double* p : {w, wd, u2}) std::fill(p + 3 * k, p + 3 * k + 3, 0.0);
+    for (double* p : {u1, u1d, u1dd}) p[k] = 0.0;
+    std::fill(F + nr * k, F + nr * (k + 1), 0.0);
+  }
+  py::ssize_t nr;
+  double *R = nullptr, *w = nullptr, *wd = nullptr, *u1 = nullptr, *u1d = nullptr, *u1dd = nullptr,
+         *u2 = nullptr, *F = nullptr;
+};
+
+// What only the full map adds: Euler angles, quaternion, third derivatives, rotor rates and
+// speeds.
+struct FullStateColumns {
+  FullStateColumns(Columns& c, py::ssize_t rotors) : nr(rotors) {
+    c.add("euler_zxy", euler, {3});
+    c.add("quaternion_wxyz", quat, {4});
+    c.add("omega_ddot_B", wdd, {3});
+    c.add("thrust_jerk", u1ddd);
+    c.add("moment_rate_B", u2d, {3});
+    c.add("rotor_force_rates", Fd, {nr});
+    c.add("rotor_speeds", ws, {nr});
+    c.add("rotor_speed_rates", wsd, {nr});
+    c.add("negative_rotor_force", negative);
+  }
+  void put(py::ssize_t k, const flatness::FlatState& s) const {
+    euler[3 * k] = s.euler.roll;
+    euler[3 * k + 1] = s.euler.pitch;
+    euler[3 * k + 2] = s.euler.yaw;
+    for (int i = 0; i < 4; ++i) quat[4 * k + i] = s.quaternion_wxyz[i];
+    put3(s.omega_ddot_B, wdd + 3 * k);
+    u1ddd[k] = s.thrust_jerk;
+    put3(s.moment_rate_B, u2d + 3 * k);
+    for (py::ssize_t i = 0; i < nr; ++i) {
+      Fd[nr * k + i] = s.rotor_force_rates[i];
+      ws[nr * k + i] = s.rotor_speeds[i];
+      wsd[nr * k + i] = s.rotor_speed_rates[i];
+    }
+    negative[k] = s.negative_rotor_force;
+  }
+  void zero(py::ssize_t k) const {
+    std::fill(euler + 3 * k, euler + 3 * k + 3, 0.0);
+    std::fill(quat + 4 * k, quat + 4 * k + 4, 0.0);
+    for (double* p : {wdd, u2d}) std::fill(p + 3 * k, p + 3 * k + 3, 0.0);
+    u1ddd[k] = 0.0;
+    for (double* p : {Fd, ws, wsd}) std::fill(p + nr * k, p + nr * (k + 1), 0.0);
+    negative[k] = false;
+  }
+  py::ssize_t nr;
+  double *euler = nullptr, *quat = nullptr, *wdd = nullptr, *u1ddd = nullptr, *u2d = nullptr,
+         *Fd = nullptr, *ws = nullptr, *wsd = nullptr;
+  bool* negative = nullptr;
+};
 
 py::dict flat_state_batch(const model::Vehicle& vehicle, const py::object& flat,
                           const py::object& t, const std::string& on_singular,
@@ -251,89 +334,27 @@ py::dict flat_state_batch(const model::Vehicle& vehicle, const py::object& flat,
   const OnSingular policy = on_singular_argument(on_singular);
   const flatness::SingularityTolerance tol = tolerance_of(thrust_tolerance, heading_tolerance);
   const FlatSamples samples(flat, t);
-  const py::ssize_t n = samples.size();
-  const py::ssize_t nr = vehicle.rotor_count();
-  Columns c(n, samples.single());
+  Columns c(samples.size(), samples.single());
   FlatOutputColumns flat_out(c);
-  double* R = nullptr;
-  c.add("R_WB", R, {3, 3});
-  double* euler = nullptr;
-  c.add("euler_zxy", euler, {3});
-  double* quat = nullptr;
-  c.add("quaternion_wxyz", quat, {4});
-  double* w = nullptr;
-  c.add("omega_B", w, {3});
-  double* wd = nullptr;
-  c.add("omega_dot_B", wd, {3});
-  double* wdd = nullptr;
-  c.add("omega_ddot_B", wdd, {3});
-  double* u1 = nullptr;
-  c.add("thrust", u1);
-  double* u1d = nullptr;
-  c.add("thrust_rate", u1d);
-  double* u1dd = nullptr;
-  c.add("thrust_acceleration", u1dd);
-  double* u1ddd = nullptr;
-  c.add("thrust_jerk", u1ddd);
-  double* u2 = nullptr;
-  c.add("moment_B", u2, {3});
-  double* u2d = nullptr;
-  c.add("moment_rate_B", u2d, {3});
-  double* F = nullptr;
-  c.add("rotor_forces", F, {nr});
-  double* Fd = nullptr;
-  c.add("rotor_force_rates", Fd, {nr});
-  double* ws = nullptr;
-  c.add("rotor_speeds", ws, {nr});
-  double* wsd = nullptr;
-  c.add("rotor_speed_rates", wsd, {nr});
-  bool* negative = nullptr;
-  c.add("negative_rotor_force", negative);
-  std::int32_t* kinds = nullptr;
-  if (policy == OnSingular::kFlag) c.add("singularity", kinds);
-  c.allocate(out);
+  InputColumns inputs(c, vehicle.rotor_count());
+  FullStateColumns full(c, vehicle.rotor_count());
   flatness::FlatState s;
-  run_batch(
-      n, c.single(), policy, kinds,
+  return run_batch(
+      c, policy, out,
       [&](py::ssize_t k, double& time) {
         const FlatOutput f = samples.at(k);
         time = f.time;
         flat_out.put(k, f);
         const Singularity r = flatness::flat_state(f, vehicle, s, tol);
         if (r != Singularity::kNone) return r;
-        put_matrix(s.R_WB, R + 9 * k);
-        euler[3 * k] = s.euler.roll;
-        euler[3 * k + 1] = s.euler.pitch;
-        euler[3 * k + 2] = s.euler.yaw;
-        for (int i = 0; i < 4; ++i) quat[4 * k + i] = s.quaternion_wxyz[i];
-        put3(s.omega_B, w + 3 * k);
-        put3(s.omega_dot_B, wd + 3 * k);
-        put3(s.omega_ddot_B, wdd + 3 * k);
-        u1[k] = s.thrust;
-        u1d[k] = s.thrust_rate;
-        u1dd[k] = s.thrust_acceleration;
-        u1ddd[k] = s.thrust_jerk;
-        put3(s.moment_B, u2 + 3 * k);
-        put3(s.moment_rate_B, u2d + 3 * k);
-        for (py::ssize_t i = 0; i < nr; ++i) {
-          F[nr * k + i] = s.rotor_forces[i];
-          Fd[nr * k + i] = s.rotor_force_rates[i];
-          ws[nr * k + i] = s.rotor_speeds[i];
-          wsd[nr * k + i] = s.rotor_speed_rates[i];
-        }
-        negative[k] = s.negative_rotor_force;
+        inputs.put(k, s);
+        full.put(k, s);
         return Singularity::kNone;
       },
       [&](py::ssize_t k) {
-        std::fill(R + 9 * k, R + 9 * k + 9, 0.0);
-        std::fill(euler + 3 * k, euler + 3 * k + 3, 0.0);
-        std::fill(quat + 4 * k, quat + 4 * k + 4, 0.0);
-        for (double* p : {w, wd, wdd, u2, u2d}) std::fill(p + 3 * k, p + 3 * k + 3, 0.0);
-        for (double* p : {u1, u1d, u1dd, u1ddd}) p[k] = 0.0;
-        for (double* p : {F, Fd, ws, wsd}) std::fill(p + nr * k, p + nr * (k + 1), 0.0);
-        negative[k] = false;
+        inputs.zero(k);
+        full.zero(k);
       });
-  return c.finish();
 }
 
 py::dict flat_inputs_batch(const model::Vehicle& vehicle, const py::object& flat,
@@ -343,53 +364,20 @@ py::dict flat_inputs_batch(const model::Vehicle& vehicle, const py::object& flat
   const OnSingular policy = on_singular_argument(on_singular);
   const flatness::SingularityTolerance tol = tolerance_of(thrust_tolerance, heading_tolerance);
   const FlatSamples samples(flat, t);
-  const py::ssize_t n = samples.size();
-  const py::ssize_t nr = vehicle.rotor_count();
-  Columns c(n, samples.single());
-  double* R = nullptr;
-  c.add("R_WB", R, {3, 3});
-  double* w = nullptr;
-  c.add("omega_B", w, {3});
-  double* wd = nullptr;
-  c.add("omega_dot_B", wd, {3});
-  double* u1 = nullptr;
-  c.add("thrust", u1);
-  double* u1d = nullptr;
-  c.add("thrust_rate", u1d);
-  double* u1dd = nullptr;
-  c.add("thrust_acceleration", u1dd);
-  double* u2 = nullptr;
-  c.add("moment_B", u2, {3});
-  double* F = nullptr;
-  c.add("rotor_forces", F, {nr});
-  std::int32_t* kinds = nullptr;
-  if (policy == OnSingular::kFlag) c.add("singularity", kinds);
-  c.allocate(out);
+  Columns c(samples.size(), samples.single());
+  InputColumns inputs(c, vehicle.rotor_count());
   flatness::FlatInputs s;
-  run_batch(
-      n, c.single(), policy, kinds,
+  return run_batch(
+      c, policy, out,
       [&](py::ssize_t k, double& time) {
         const FlatOutput f = samples.at(k);
         time = f.time;
         const Singularity r = flatness::flat_inputs(f, vehicle, s, tol);
         if (r != Singularity::kNone) return r;
-        put_matrix(s.R_WB, R + 9 * k);
-        put3(s.omega_B, w + 3 * k);
-        put3(s.omega_dot_B, wd + 3 * k);
-        u1[k] = s.thrust;
-        u1d[k] = s.thrust_rate;
-        u1dd[k] = s.thrust_acceleration;
-        put3(s.moment_B, u2 + 3 * k);
-        for (py::ssize_t i = 0; i < nr; ++i) F[nr * k + i] = s.rotor_forces[i];
+        inputs.put(k, s);
         return Singularity::kNone;
       },
-      [&](py::ssize_t k) {
-        std::fill(R + 9 * k, R + 9 * k + 9, 0.0);
-        for (double* p : {w, wd, u2}) std::fill(p + 3 * k, p + 3 * k + 3, 0.0);
-        for (double* p : {u1, u1d, u1dd}) p[k] = 0.0;
-        std::fill(F + nr * k, F + nr * (k + 1), 0.0);
-      });
-  return c.finish();
+      [&](py::ssize_t k) { inputs.zero(k); });
 }
 
 // The keys flat_state returns that the inverse map does not read (a round trip passes
@@ -456,11 +444,8 @@ py::dict flat_output_batch(const model::Vehicle& vehicle, const py::dict& state,
   const py::ssize_t n = in.size();
   Columns c(n, in.single());
   FlatOutputColumns flat_out(c);
-  std::int32_t* kinds = nullptr;
-  if (policy == OnSingular::kFlag) c.add("singularity", kinds);
-  c.allocate(out);
-  run_batch(
-      n, c.single(), policy, kinds,
+  return run_batch(
+      c, policy, out,
       [&](py::ssize_t k, double& t) {
         flatness::StateAndInputs s;
         s.time = time ? time[k] : 0.0;
@@ -479,7 +464,6 @@ py::dict flat_output_batch(const model::Vehicle& vehicle, const py::dict& state,
         return r;
       },
       [&](py::ssize_t k) { flat_out.put(k, FlatOutput{}); });
-  return c.finish();
 }
 
 // Planar: flat outputs (y, z) through snap, from a 2-D trajectory or a dict of (n, 2) arrays.
@@ -537,11 +521,8 @@ py::dict planar_flat_state_batch(const model::PlanarParams& params, const py::ob
                            "phi_ddot", "u1", "u1_dot", "u1_ddot", "u2"};
   std::array<double*, 11> col{};
   for (std::size_t i = 0; i < 11; ++i) c.add(names[i], col[i]);
-  std::int32_t* kinds = nullptr;
-  if (policy == OnSingular::kFlag) c.add("singularity", kinds);
-  c.allocate(out);
-  run_batch(
-      n, c.single(), policy, kinds,
+  return run_batch(
+      c, policy, out,
       [&](py::ssize_t k, double& time) {
         const flatness::PlanarFlatOutput& f = in[static_cast<std::size_t>(k)];
         time = f.time;
@@ -557,7 +538,6 @@ py::dict planar_flat_state_batch(const model::PlanarParams& params, const py::ob
       [&](py::ssize_t k) {
         for (double* p : col) p[k] = 0.0;
       });
-  return c.finish();
 }
 
 py::dict planar_flat_output_batch(const model::PlanarParams& params, const py::dict& state,
