@@ -16,6 +16,7 @@
 #include "flatflight/math/so3.hpp"
 #include "flatflight/model/presets.hpp"
 #include "world_yaml.hpp"
+#include "yaml_reader.hpp"
 
 namespace flatflight::io {
 namespace {
@@ -27,12 +28,8 @@ int line_of(const YAML::Node& node) {
   return m.line >= 0 ? m.line + 1 : 0;
 }
 
-std::string describe(const YAML::Node& node) {
-  if (node.IsScalar()) return "'" + node.Scalar() + "'";
-  if (node.IsSequence()) return "a list";
-  if (node.IsMap()) return "a mapping";
-  return "nothing";
-}
+// What a node holds, for "expected ..., got ..." messages (echoed text cut by quote_token).
+std::string describe(const YAML::Node& node) { return detail::node_text(node); }
 
 // A YAML mapping whose keys were checked against the allowed ones; values are read by key
 // and every error names the source, the line and the key's path.
@@ -112,7 +109,7 @@ class Map {
     const std::string w = word(key);
     if (w == "true") return true;
     if (w == "false") return false;
-    fail_key(key, "expected true or false, got '" + w + "'");
+    fail_key(key, "expected true or false, got " + quote_token(w));
   }
   template <int N>
   Eigen::Matrix<double, N, 1> vector_at(const YAML::Node& n, const std::string& field) const {
@@ -140,7 +137,7 @@ class Map {
       if (w == name) return value;
       list += (list.empty() ? "" : ", ") + std::string(name);
     }
-    fail_key(key, "expected one of " + list + ", got '" + w + "'");
+    fail_key(key, "expected one of " + list + ", got " + quote_token(w));
   }
   const YAML::Node& node() const { return node_; }
 
@@ -279,7 +276,7 @@ sim::ReferenceSpec target_from(const YAML::Node& node, const std::string& field,
     else if (w == "window_passage")
       r.kind = K::kWindowPassage;
     else
-      throw InputError(field, "expected plan, window_passage or a mapping, got '" + w + "'",
+      throw InputError(field, "expected plan, window_passage or a mapping, got " + quote_token(w),
                        c.source, line_of(node));
     return r;
   }
@@ -633,7 +630,7 @@ int vehicle_index(const Map& m, const std::string& key, const Context& c) {
   for (std::size_t i = 0; i < c.vehicle_names.size(); ++i) {
     if (c.vehicle_names[i] == name) return static_cast<int>(i);
   }
-  m.fail_key(key, "no vehicle named '" + name + "'");
+  m.fail_key(key, "no vehicle named " + quote_token(name));
 }
 
 }  // namespace
@@ -652,9 +649,9 @@ sim::Scenario parse_scenario_yaml(std::string_view text, const std::string& sour
               {"format", "version", "name", "description", "settings", "world", "disturbances",
                "contact", "vehicles", "criteria"});
   if (m.word("format") != "flatflight-scenario")
-    m.fail_key("format", "expected flatflight-scenario, got '" + m.word("format") + "'");
+    m.fail_key("format", "expected flatflight-scenario, got " + quote_token(m.word("format")));
   if (m.word("version") != "1")
-    m.fail_key("version", "expected 1, got '" + m.word("version") + "'");
+    m.fail_key("version", "expected 1, got " + quote_token(m.word("version")));
 
   sim::Scenario sc;
   sc.source = source;
@@ -721,7 +718,7 @@ sim::Scenario parse_scenario_yaml(std::string_view text, const std::string& sour
                   "controller", "reference", "phases", "recovery"});
     sim::VehicleSpec parsed = vehicle_from(vm, ctx);
     for (const auto& n : ctx.vehicle_names) {
-      if (n == parsed.name) vm.fail_key("name", "'" + n + "' given twice");
+      if (n == parsed.name) vm.fail_key("name", quote_token(n) + " given twice");
     }
     ctx.vehicle_names.push_back(parsed.name);
     sc.vehicles.push_back(std::move(parsed));

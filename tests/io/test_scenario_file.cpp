@@ -96,6 +96,12 @@ TEST(ScenarioFile, ErrorsNameFileLineAndKey) {
   t.replace(t.find("version: 1"), 10, "version: 2");
   EXPECT_EQ(error_of(t), "s.yaml:2: version: expected 1, got '2'");
 
+  t = kMinimal;
+  t.replace(t.find("geometric"), 9, std::string(100000, 'q'));
+  EXPECT_EQ(error_of(t),
+            "s.yaml:6: vehicles[0].controller.type: expected one of geometric, hover, attitude, "
+            "got 'qqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqqq...' (100000 bytes)");
+
   t = kMinimal + "criteria:\n  - {vehicle: b, metric: max_tilt, max_deg: 30}\n";
   EXPECT_EQ(error_of(t), "s.yaml:9: criteria[0].vehicle: no vehicle named 'b'");
 
