@@ -203,12 +203,15 @@ bool underdetermined(const MinimumDerivativeProblem& problem, int axis) {
 template <int K>
 void solve_order(const MinimumDerivativeProblem& problem, const MinimumDerivativeOptions& options,
                  MinimumDerivativeSolution& out) {
+  // The fast path first: it needs no axis list (a heap allocation per solve).
+  if (K == 4 && problem.standard_pattern() && !options.duration_gradient &&
+      detail::solve_min_snap(problem, out))
+    return;
   const int D = problem.dimension();
   std::vector<int> axes(D);
   for (int d = 0; d < D; ++d) axes[d] = d;
   thread_local std::vector<double> g_store, z_store;  // reused: no allocation on repeated solves
   if (problem.standard_pattern()) {
-    if (K == 4 && !options.duration_gradient && detail::solve_min_snap(problem, out)) return;
     std::fill(out.cost_per_axis.begin(), out.cost_per_axis.end(), 0.0);
     sweep<K, 1>(problem, axes.data(), D, options, out, g_store, z_store);
     return;

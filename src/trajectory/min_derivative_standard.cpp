@@ -180,6 +180,10 @@ using H4 = Tables<4>;
 
 // What the back substitution needs of an eliminated waypoint, both chains: z = S^-1 y and
 // G = S^-1 Q (derivatives 1..3), u_j = z_j - G_j u_{j+1}; G by rows (lanes 0..2 of each half).
+// Beyond the caches (kTuck, groups of up to 3 axes) lane 3 of row d holds the waypoint's
+// position on axis d, so that the back substitution reads the slots and not the problem's
+// values a second time: 96 bytes less memory traffic a piece for three shuffles a step (which
+// cost more than the loads they save while the values are in cache).
 // (Storing y and S^-1 instead, 2 vectors fewer, loses two digits when adjacent durations
 // differ a hundredfold: S^-1 (y - Q u) cancels where z - G u does not.)
 template <class V>
@@ -324,7 +328,7 @@ FF_INLINE void piece_terms(V T, V dp, V (*P)[3], V (*Q)[3], V* g) {
 // piece b ahead of duration Tb, positions p_next beyond it. Writes the slot and moves the
 // chains on by one waypoint. The pivots go to `pivots` (kLeft: both chains' ones; else the
 // right chain's only).
-template <bool kStream, bool kLeft = true, class V>
+template <bool kStream, bool kTuck, bool kLeft = true, class V>
 FF_INLINE void eliminate(Chains<V>& st, V Tb, V p_next, Slot<V>& slot, bool stream,
                          Pivots<V>& pivots) {
   V Pb[3][3], Qb[3][3], gb[3];
@@ -357,7 +361,12 @@ FF_INLINE void eliminate(Chains<V>& st, V Tb, V p_next, Slot<V>& slot, bool stre
   for (int k = 0; k < 3; ++k) Qrow[k] = row(Qb[k][0], Qb[k][1], Qb[k][2]);
   for (int r = 0; r < 3; ++r) {
     st.W[r] = A[r][0] * Qrow[0] + A[r][1] * Qrow[1] + A[r][2] * Qrow[2];
-    store<kStream>(&slot.G[r], st.W[r] * id, stream);
+    V G = st.W[r] * id;
+    if constexpr (kTuck)
+      G = r == 0   ? in_halves<0, 1, 2, 4>(G, st.p)
+          : r == 1 ? in_halves<0, 1, 2, 5>(G, st.p)
+                   : in_halves<0, 1, 2, 6>(G, st.p);
+    store<kStream>(&slot.G[r], G, stream);
   }
   st.id = id;
   for (int r = 0; r < 3; ++r) {
@@ -440,9 +449,10 @@ FF_INLINE void emit(const Powers<V>& pw, V pa, V pb, const V* ua, const V* ub, d
 }
 
 // The kernel for a group of L axes. N >= 2. False when positivity was lost.
-template <class V, int L, SnapStages kStages, bool kStream>
+template <class V, int L, SnapStages kStages, bool kStream, bool kTuck>
 FF_INLINE bool snap_kernel(const Args& a) {
   static_assert(sizeof(Slot<V>) == sizeof(SlotStorage));
+  static_assert(!kTuck || (kStream && L <= 3));
   Slot<V>* const slots = reinterpret_cast<Slot<V>*>(a.slots);
   const int N = a.N, m = N / 2;
   // The left chain eliminates waypoints 1..m-1, the right one N-1..m+1 (chain waypoint c is
@@ -463,14 +473,15 @@ FF_INLINE bool snap_kernel(const Args& a) {
 
   Pivots<V> pivots;
   for (int s = 0; s < pairs; ++s)
-    eliminate<kStream>(st, durations_at<V>(a, s + 1), load_positions<V, L>(a, s + 2, N - 2 - s),
-                       slots[s], a.stream, pivots);
+    eliminate<kStream, kTuck>(st, durations_at<V>(a, s + 1),
+                              load_positions<V, L>(a, s + 2, N - 2 - s), slots[s], a.stream,
+                              pivots);
   if (solo) {
     // The right chain alone: the left lanes run a step that is not needed and are restored.
     const Chains<V> left = st;
-    eliminate<kStream, false>(st, durations_at<V>(a, pairs + 1),
-                              load_positions<V, L>(a, pairs + 2, N - 2 - pairs), slots[pairs],
-                              a.stream, pivots);
+    eliminate<kStream, kTuck, false>(st, durations_at<V>(a, pairs + 1),
+                                     load_positions<V, L>(a, pairs + 2, N - 2 - pairs),
+                                     slots[pairs], a.stream, pivots);
     for (int k = 0; k < 3; ++k) {
       for (int c = 0; c < 3; ++c) {
         if (c >= k) st.P[k][c] = halves(left.P[k][c], st.P[k][c]);
@@ -543,7 +554,13 @@ FF_INLINE bool snap_kernel(const Args& a) {
     } else {
       for (int r = 0; r < 3; ++r) ua[r] = ends[r];
     }
-    const V pa = load_positions<V, L>(a, s + 1, N - 1 - s);
+    V pa;
+    if (kTuck && s >= 0) {  // from lane 3 of the slot's rows
+      const Slot<V>& slot = slots[s];
+      pa = in_halves<0, 1, 7, 7>(in_halves<3, 7, 3, 3>(slot.G[0], slot.G[1]), slot.G[2]);
+    } else {
+      pa = load_positions<V, L>(a, s + 1, N - 1 - s);
+    }
     if constexpr (kStages == SnapStages::everything)
       emit<V, L, kLeft, kStream>(pw, pa, pb, ua, ub, kLeft ? piece(s + 1) : nullptr,
                                  piece(N - 2 - s), cost, a.stream);
@@ -564,26 +581,31 @@ using Kernel = bool (*)(const Args&);
 
 template <int L, SnapStages kStages>
 bool snap_portable(const Args& a) {
-  return snap_kernel<P8, L, kStages, false>(a);
+  return snap_kernel<P8, L, kStages, false, false>(a);
 }
 #if defined(__x86_64__) && defined(__GNUC__)
-template <int L, SnapStages kStages>
+template <int L, SnapStages kStages, bool kTuck>
 [[gnu::target("avx2,fma")]] bool snap_avx2(const Args& a) {
-  return snap_kernel<P8, L, kStages, true>(a);
+  return snap_kernel<P8, L, kStages, true, kTuck>(a);
 }
-template <int L, SnapStages kStages>
+template <int L, SnapStages kStages, bool kTuck>
 [[gnu::target("avx512f,avx512vl,avx512dq,avx2,fma")]] bool snap_avx512(const Args& a) {
-  return snap_kernel<v8, L, kStages, true>(a);
+  return snap_kernel<v8, L, kStages, true, kTuck>(a);
 }
 #endif
 
+// tuck: the positions travel in the slots (arrays beyond the caches, up to 3 axes).
 template <SnapStages kStages>
-Kernel kernel_for(SnapIsa isa, int lanes) {
+Kernel kernel_for(SnapIsa isa, int lanes, [[maybe_unused]] bool tuck) {
   const auto pick = [&](auto tag) -> Kernel {
     constexpr int L = decltype(tag)::value;
 #if defined(__x86_64__) && defined(__GNUC__)
-    if (isa == SnapIsa::avx512) return snap_avx512<L, kStages>;
-    if (isa == SnapIsa::avx2) return snap_avx2<L, kStages>;
+    if constexpr (L <= 3) {
+      if (tuck && isa == SnapIsa::avx512) return snap_avx512<L, kStages, true>;
+      if (tuck && isa == SnapIsa::avx2) return snap_avx2<L, kStages, true>;
+    }
+    if (isa == SnapIsa::avx512) return snap_avx512<L, kStages, false>;
+    if (isa == SnapIsa::avx2) return snap_avx2<L, kStages, false>;
 #endif
     return snap_portable<L, kStages>;
   };
@@ -650,7 +672,7 @@ bool run(const MinimumDerivativeProblem& problem, MinimumDerivativeSolution& out
                     slots.data(),
                     out.cost_per_axis.data() + axis0,
                     stream};
-    if (!kernel_for<kStages>(isa, lanes)(args)) return false;
+    if (!kernel_for<kStages>(isa, lanes, stream)(args)) return false;
   }
   // A NaN pivot slips through the pivot extremes but not through the cost (a sum of squares).
   for (const double c : out.cost_per_axis)

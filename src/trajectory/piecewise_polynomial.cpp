@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <new>
 #include <string>
 
@@ -31,7 +33,13 @@ void* allocate_storage(std::size_t bytes) {
     return p;
   }
 #endif
-  return ::operator new (bytes, std::align_val_t{64});
+  // 64-byte lines by hand: glibc's aligned allocation (memalign) costs several times a plain
+  // one, a fixed cost that dominates a solve of ten pieces. The block's own address sits in
+  // the 8 bytes before the aligned start.
+  char* raw = static_cast<char*>(::operator new(bytes + 64));
+  char* aligned = raw + 64 - reinterpret_cast<std::uintptr_t>(raw) % 64;
+  std::memcpy(aligned - sizeof(char*), &raw, sizeof(char*));
+  return aligned;
 }
 
 void deallocate_storage(void* p, std::size_t bytes) noexcept {
@@ -41,7 +49,9 @@ void deallocate_storage(void* p, std::size_t bytes) noexcept {
     return;
   }
 #endif
-  ::operator delete (p, std::align_val_t{64});
+  char* raw;
+  std::memcpy(&raw, static_cast<char*>(p) - sizeof(char*), sizeof(char*));
+  ::operator delete(raw, bytes + 64);
 }
 
 }  // namespace detail

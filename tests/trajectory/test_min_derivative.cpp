@@ -241,6 +241,41 @@ TEST(MinimumDerivative, MillionPiecesKeepWaypointsExact) {
   }
 }
 
+// Beyond the caches the fast path carries each waypoint's position in its elimination record
+// for groups of up to 3 axes (4 read them again): 1, 2 and 5 axes (groups of 4 + 1), every
+// instruction set, against the waypoints themselves and the portable path (never streamed).
+TEST(MinimumDerivative, StreamedPathsKeepWaypointsForEveryGroupSize) {
+  std::mt19937 gen(23);
+  for (const int D : {1, 2, 5}) {
+    const int N = 70000;  // N (D + 3) 64 bytes > 16 MiB: streamed
+    const ft::MinimumDerivativeProblem p(4, random_waypoints(gen, D, N + 1),
+                                         std::vector<double>(N, 1.0));
+    ft::MinimumDerivativeSolution portable;
+    {
+      const ForcedIsa forced(fd::SnapIsa::portable);
+      portable = ft::solve_minimum_derivative(p);
+    }
+    for (const auto isa : supported_isas()) {
+      const ForcedIsa forced(isa);
+      const long fallbacks = fd::min_snap_fallbacks();
+      const auto s = ft::solve_minimum_derivative(p);
+      EXPECT_EQ(fd::min_snap_fallbacks(), fallbacks);
+      EXPECT_LE(std::abs(s.cost - portable.cost), 1e-13 * portable.cost) << D;
+      double worst = 0.0;
+      const auto& c = s.trajectory.coefficients();
+      for (int i = 0; i < N; ++i)
+        for (int d = 0; d < D; ++d) {
+          const double* ci = c.data() + (static_cast<std::size_t>(i) * D + d) * 8;
+          double end = 0.0;
+          for (int m = 7; m >= 0; --m) end = end + ci[m];  // tau = T = 1
+          worst = std::max(worst, std::abs(end - p.value(i + 1, 0, d)));
+          worst = std::max(worst, std::abs(ci[0] - p.value(i, 0, d)));
+        }
+      EXPECT_LT(worst, 1e-12 * 10.0) << "D " << D << " isa " << static_cast<int>(isa);
+    }
+  }
+}
+
 TEST(MinimumDerivative, RejectsBadInputAndUnderdeterminedProblems) {
   using flatflight::InputError;
   Eigen::MatrixXd w(3, 3);
