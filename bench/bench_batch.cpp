@@ -8,6 +8,8 @@
 #include <immintrin.h>
 #endif
 
+#include <algorithm>
+#include <new>
 #include <random>
 
 #include "flatflight/control/geometric.hpp"
@@ -310,5 +312,28 @@ void BM_MachineReadBandwidth(benchmark::State& st) {
       benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_MachineReadBandwidth)->ArgName("KiB")->Arg(32)->Arg(512)->Arg(262144);
+
+#if defined(__x86_64__)
+// Memory's read-plus-write rate with the minimum-snap fast path's mix: one array read, another
+// written with non-temporal stores (no read of the lines first), 128 MiB each (beyond the
+// caches); counts the bytes read plus written.
+void BM_MachineStreamCopy(benchmark::State& st) {
+  const std::size_t n = std::size_t{128} << 17;  // doubles in 128 MiB
+  std::vector<double> a(n, 1.0);
+  auto* b = static_cast<double*>(::operator new (n * sizeof(double), std::align_val_t{64}));
+  std::fill(b, b + n, 0.0);
+  for (auto _ : st) {
+    for (std::size_t i = 0; i < n; i += 2)
+      _mm_stream_pd(b + i, _mm_mul_pd(_mm_loadu_pd(a.data() + i), _mm_set1_pd(1.5)));
+    _mm_sfence();
+    benchmark::DoNotOptimize(b[n / 2]);
+  }
+  st.counters["bytes_per_second"] = benchmark::Counter(
+      static_cast<double>(st.iterations()) * static_cast<double>(2 * n * sizeof(double)),
+      benchmark::Counter::kIsRate);
+  ::operator delete (b, std::align_val_t{64});
+}
+BENCHMARK(BM_MachineStreamCopy);
+#endif
 
 }  // namespace

@@ -20,7 +20,7 @@ namespace flatflight::trajectory {
 namespace detail {
 namespace {
 constexpr std::size_t kHugePage = std::size_t{2} << 20;
-constexpr std::size_t kLarge = std::size_t{4} << 20;
+constexpr std::size_t kLarge = std::size_t{32} << 20;  // glibc's largest heap-kept block
 }  // namespace
 
 void* allocate_storage(std::size_t bytes) {

@@ -26,9 +26,11 @@
 namespace flatflight::trajectory {
 
 namespace detail {
-// Storage for large arrays: at 4 MiB and above, 2 MiB-aligned and advised as transparent huge
+// Storage for large arrays: at 32 MiB and above, 2 MiB-aligned and advised as transparent huge
 // pages (Linux), because first-touch page faults on fresh 4 KiB pages otherwise dominate a
-// 10^6-piece solve. Below that, operator new aligned to 64 bytes (SIMD kernels rely on it).
+// 10^6-piece solve. Below that, the ordinary heap, aligned to 64 bytes by hand (SIMD kernels
+// rely on it): glibc keeps freed blocks under 32 MiB for reuse, where an aligned request of
+// that size is mapped afresh (and its pages zeroed by the kernel) every time.
 void* allocate_storage(std::size_t bytes);
 void deallocate_storage(void* p, std::size_t bytes) noexcept;
 
