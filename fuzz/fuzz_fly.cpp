@@ -72,22 +72,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   static const model::Vehicle vehicle = model::preset("crazyflie");
   fuzz::expect_input_error_only([&] {
-    const trajectory::PiecewisePolynomial trajectory =
-        io::parse_trajectory_json(text, "fuzz.json");
+    const trajectory::PiecewisePolynomial trajectory = io::parse_trajectory_json(text, "fuzz.json");
     sim::FlightSettings settings = settings_from(std::hash<std::string_view>{}(text));
     const double run = trajectory.total_duration() + settings.settle;
     if (!(run / settings.physics_dt <= kMaxSteps) || !(run * settings.log_rate <= 1e4)) return;
     // A control period must be a whole number of physics steps: take the nearest one.
-    const double period = std::max(1.0, std::round(1.0 / (settings.control_rate *
-                                                          settings.physics_dt)));
+    const double period =
+        std::max(1.0, std::round(1.0 / (settings.control_rate * settings.physics_dt)));
     settings.control_rate = 1.0 / (period * settings.physics_dt);
     const sim::FlightResult flight = sim::fly(vehicle, trajectory, settings);
     bool all = true;
     for (const sim::CriterionResult& c : flight.criteria) {
       fuzz::require(std::isfinite(c.value), "a non-finite criterion value: " + c.name);
-      fuzz::require(c.pass == (c.value <= c.bound), "a criterion's verdict is not value <= bound: " +
-                                                        c.name + " " + fuzz::exact(c.value) +
-                                                        " vs " + fuzz::exact(c.bound));
+      fuzz::require(c.pass == (c.value <= c.bound),
+                    "a criterion's verdict is not value <= bound: " + c.name + " " +
+                        fuzz::exact(c.value) + " vs " + fuzz::exact(c.bound));
       all = all && c.pass;
     }
     fuzz::require(flight.passed() == all, "passed() is not every criterion passed");

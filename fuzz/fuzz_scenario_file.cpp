@@ -7,10 +7,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <string_view>
-
-#include <nlohmann/json.hpp>
 
 #include "flatflight/io/run_files.hpp"
 #include "flatflight/io/scenario_file.hpp"
@@ -26,10 +25,10 @@ constexpr double kMaxDuration = 0.05;  // s
 constexpr double kMaxSteps = 4000.0;
 
 void check_metrics(const sim::VehicleMetrics& m) {
-  const double values[] = {m.rms_position_error, m.max_position_error, m.final_position_error,
-                           m.max_tilt,           m.max_body_rate,      m.max_speed,
+  const double values[] = {m.rms_position_error, m.max_position_error,  m.final_position_error,
+                           m.max_tilt,           m.max_body_rate,       m.max_speed,
                            m.saturation_time,    m.min_tracking_margin, m.basin_guaranteed_fraction,
-                           m.min_altitude,       m.tracking_start,     m.tracking_end};
+                           m.min_altitude,       m.tracking_start,      m.tracking_end};
   for (double v : values) fuzz::require(std::isfinite(v), "a non-finite metric");
   if (m.min_window_clearance) {
     fuzz::require(std::isfinite(*m.min_window_clearance), "a non-finite window clearance");
@@ -81,7 +80,8 @@ void check_summary(const std::string& text, bool passed) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   // Files named inside are read relative to a folder that does not exist; devices never.
-  if (text.find("/dev/") != std::string_view::npos || text.find("/proc") != std::string_view::npos) {
+  if (text.find("/dev/") != std::string_view::npos ||
+      text.find("/proc") != std::string_view::npos) {
     return 0;
   }
   fuzz::expect_input_error_only([&] {

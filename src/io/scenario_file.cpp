@@ -29,7 +29,9 @@ int line_of(const YAML::Node& node) {
 }
 
 // What a node holds, for "expected ..., got ..." messages (echoed text cut by quote_token).
-std::string describe(const YAML::Node& node) { return detail::node_text(node); }
+std::string describe(const YAML::Node& node) {
+  return detail::node_text(node);
+}
 
 // A YAML mapping whose keys were checked against the allowed ones; values are read by key
 // and every error names the source, the line and the key's path.
@@ -714,8 +716,8 @@ sim::Scenario parse_scenario_yaml(std::string_view text, const std::string& sour
   for (std::size_t i = 0; i < items.size(); ++i) {
     const std::string f = item(m, "vehicles", i);
     const Map vm(items[i], f, source,
-                 {"name", "model", "preset", "scale", "overrides", "params", "drag", "start", "plan",
-                  "controller", "reference", "phases", "recovery"});
+                 {"name", "model", "preset", "scale", "overrides", "params", "drag", "start",
+                  "plan", "controller", "reference", "phases", "recovery"});
     sim::VehicleSpec parsed = vehicle_from(vm, ctx);
     for (const auto& n : ctx.vehicle_names) {
       if (n == parsed.name) vm.fail_key("name", quote_token(n) + " given twice");

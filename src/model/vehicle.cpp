@@ -73,10 +73,9 @@ void validate(const VehicleParams& p) {
   for (int i = 0; i < 3; ++i) {
     const double others = principal.sum() - principal[i];
     if (principal[i] > others * (1.0 + 1e-12)) {
-      throw InputError("inertia",
-                       "principal moments violate the triangle inequality (" +
-                           format_number(principal[i]) + " > " + format_number(others) +
-                           "): no rigid body has this inertia");
+      throw InputError("inertia", "principal moments violate the triangle inequality (" +
+                                      format_number(principal[i]) + " > " + format_number(others) +
+                                      "): no rigid body has this inertia");
     }
   }
   const auto n = p.rotors.size();
@@ -179,8 +178,8 @@ MixResult Vehicle::mix(double u1_request, const Vector3d& u2_request) const {
   // Requests far beyond anything the rotors give saturate to the same forces as a request
   // of bounded size in the same direction; bound them first so that the inverse allocation
   // cannot overflow (a moment near DBL_MAX gave inf - inf). Non-finite parts count as zero.
-  const double reach = 1e6 * (1.0 + force_max_.sum()) *
-                       (1.0 + allocation_.bottomRows<3>().cwiseAbs().maxCoeff());
+  const double reach =
+      1e6 * (1.0 + force_max_.sum()) * (1.0 + allocation_.bottomRows<3>().cwiseAbs().maxCoeff());
   const bool finite_request = std::isfinite(u1_request) && u2_request.allFinite();
   const double u1 = std::isfinite(u1_request) ? std::clamp(u1_request, -reach, reach) : 0.0;
   Vector3d u2 = u2_request.unaryExpr([](double x) { return std::isfinite(x) ? x : 0.0; });

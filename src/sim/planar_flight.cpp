@@ -167,8 +167,7 @@ void validate_planar(const Scenario& sc) {
                      src);
   // The planar model carries no drag: a wind would be silently ignored.
   if (!sc.wind.calm())
-    throw InputError("disturbances.wind", "planar vehicles fly without wind (no drag model)",
-                     src);
+    throw InputError("disturbances.wind", "planar vehicles fly without wind (no drag model)", src);
   for (std::size_t i = 0; i < sc.vehicles.size(); ++i) {
     const VehicleSpec& v = sc.vehicles[i];
     const std::string f = vehicle_field(i);

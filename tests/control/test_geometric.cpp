@@ -189,9 +189,8 @@ TEST(GeometricController, NoFeedForwardDropsTheDesiredRatesEverywhere) {
     EXPECT_EQ(b.omega_des, Vector3d::Zero());
     const Matrix3d& J = v.inertia();
     const GeometricGains g;
-    const Vector3d by_hand =
-        s.omega_B.cross(J * s.omega_B) -
-        J * (g.attitude.cwiseProduct(b.e_R) + g.rate.cwiseProduct(s.omega_B));
+    const Vector3d by_hand = s.omega_B.cross(J * s.omega_B) -
+                             J * (g.attitude.cwiseProduct(b.e_R) + g.rate.cwiseProduct(s.omega_B));
     EXPECT_LT((b.command.moment_B - by_hand).norm(), 1e-12 * by_hand.norm());
   }
 }
