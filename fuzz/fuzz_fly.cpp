@@ -19,22 +19,13 @@
 #include "flatflight/model/presets.hpp"
 #include "flatflight/sim/flight.hpp"
 #include "fuzz_support.hpp"
+#include "json_checks.hpp"
 
 namespace {
 
 using namespace flatflight;
 
 constexpr double kMaxSteps = 4000.0;
-
-void check_json(const nlohmann::json& j) {
-  if (j.is_null()) fuzz::finding("summary.json holds null");
-  if (j.is_number_float()) {
-    fuzz::require(std::isfinite(j.get<double>()), "summary.json holds a non-finite number");
-  }
-  if (j.is_structured()) {
-    for (const auto& item : j) check_json(item);
-  }
-}
 
 // Settings from the hash's bits: every choice `fly` offers, within the documented ranges.
 sim::FlightSettings settings_from(std::uint64_t h) {
@@ -92,7 +83,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::require(flight.passed() == all, "passed() is not every criterion passed");
     fuzz::require(!flight.diverged() || !flight.passed(), "a diverged flight passed");
     const nlohmann::json summary = nlohmann::json::parse(io::flight_summary_json(flight));
-    check_json(summary);
+    fuzz::require_finite_json(summary, "summary.json");
     fuzz::require(summary.at("passed").get<bool>() == flight.passed(),
                   "summary.json's passed is not the flight's");
   });

@@ -15,6 +15,7 @@
 #include "flatflight/io/scenario_file.hpp"
 #include "flatflight/sim/scenario.hpp"
 #include "fuzz_support.hpp"
+#include "json_checks.hpp"
 
 namespace {
 
@@ -58,20 +59,9 @@ void check_verdict(const sim::ScenarioResult& result) {
   for (const sim::VehicleOutcome& v : result.vehicles) check_metrics(v.metrics);
 }
 
-// Every number finite, no null in place of one; the verdict the result's.
-void check_json(const nlohmann::json& j) {
-  if (j.is_null()) fuzz::finding("the summary holds null");
-  if (j.is_number_float()) {
-    fuzz::require(std::isfinite(j.get<double>()), "the summary holds a non-finite number");
-  }
-  if (j.is_structured()) {
-    for (const auto& item : j) check_json(item);
-  }
-}
-
 void check_summary(const std::string& text, bool passed) {
   const nlohmann::json j = nlohmann::json::parse(text);
-  check_json(j);
+  fuzz::require_finite_json(j, "summary.json");
   fuzz::require(j.at("passed").get<bool>() == passed, "summary.json's passed is not the run's");
 }
 

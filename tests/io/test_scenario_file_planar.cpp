@@ -80,7 +80,7 @@ TEST(ScenarioFilePlanar, WhatAPlanarVehicleCannotUse) {
   EXPECT_EQ(error_of(pushed), "p.yaml:13: disturbances.impulses: planar vehicles take no impulses");
   const std::string windy = kPlanar + "disturbances:\n  wind: {velocity: [0, 1, 0]}\n";
   EXPECT_EQ(error_of(windy),
-            "p.yaml:13: disturbances.wind: planar vehicles fly without wind (no drag model)");
+            "p.yaml:12: disturbances.wind: planar vehicles fly without wind (no drag model)");
 }
 
 // Errors found after reading (sim::validate) name the line of the key they are about.
