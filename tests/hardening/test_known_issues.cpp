@@ -33,7 +33,7 @@ TEST(KnownIssues, JsonNumberOverflowIsAnInputError) {
   EXPECT_EQ(t.line, 2);
 }
 
-// Fixed in src/model/dynamics.cpp during this work (kept as a regression test). It was: one
+// Fixed in src/model/dynamics.cpp (kept as a regression test). It was: one
 // Newton-Schulz step pulled R back only for small drift. At a
 // body rate with |omega| h = 2 rad (2000 rad/s at h = 1 ms, reachable in an open-loop
 // spin-up) R stops being a rotation (|R^T R - I| = 0.6 after 1000 steps) and past
