@@ -51,7 +51,7 @@ void deallocate_storage(void* p, std::size_t bytes) noexcept {
 #endif
   char* raw;
   std::memcpy(&raw, static_cast<char*>(p) - sizeof(char*), sizeof(char*));
-  ::operator delete(raw, bytes + 64);
+  ::operator delete(raw);  // unsized: clang declares the sized form only with -fsized-deallocation
 }
 
 }  // namespace detail
