@@ -63,6 +63,10 @@ set_target_properties(flatflight PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_
 set_source_files_properties(${PROJECT_SOURCE_DIR}/src/sim/batch_kernel.cpp PROPERTIES
   COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math;-ffp-contract=off;\
 $<$<CXX_COMPILER_ID:GNU>:-fschedule-insns>;$<$<CXX_COMPILER_ID:GNU>:-fsched-pressure>")
+# The minimum-snap kernel's vector helpers are always inlined, so GCC's note that the ABI for
+# passing 32-byte vectors changed in GCC 4.6 (-Wpsabi) concerns no call that exists.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/trajectory/min_derivative_standard.cpp
+  PROPERTIES COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>")
 
 # Optional MPI component: sim::ShardSession splits a Monte Carlo study across ranks
 # (mpirun -n K flatflight basin ...). On when MPI is found; the build works without it.
