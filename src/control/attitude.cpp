@@ -22,9 +22,8 @@ model::Command AttitudeController::compute(const model::State& state, const Refe
     R_des = math::rotation_from_euler_zxy({0.0, 0.0, ref.flat.yaw});
     thrust = hover_thrust_;
   }
-  const bool rates = ref.has_body_rates && options_.feed_forward;
-  const Vector3d omega_des = rates ? ref.omega_des : Vector3d::Zero();
-  const Vector3d omega_dot_des = rates ? ref.omega_dot_des : Vector3d::Zero();
+  const Vector3d omega_des = ref.has_body_rates ? ref.omega_des : Vector3d::Zero();
+  const Vector3d omega_dot_des = ref.has_body_rates ? ref.omega_dot_des : Vector3d::Zero();
   const Vector3d u2 =
       attitude_moment(inertia_, gains_, options_, state, R_des, omega_des, omega_dot_des);
   if (options_.attitude_priority) thrust = thrust_range_.clamp(thrust, u2);

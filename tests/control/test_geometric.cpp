@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "closed_loop.hpp"
+#include "flatflight/control/attitude.hpp"
 #include "flatflight/control/geometric.hpp"
 #include "flatflight/math/so3.hpp"
 
@@ -193,6 +194,31 @@ TEST(GeometricController, NoFeedForwardDropsTheDesiredRatesEverywhere) {
                              J * (g.attitude.cwiseProduct(b.e_R) + g.rate.cwiseProduct(s.omega_B));
     EXPECT_LT((b.command.moment_B - by_hand).norm(), 1e-12 * by_hand.norm());
   }
+}
+
+// The attitude controller follows the same option: with the feed-forward off a target that
+// carries body rates gives the command of the bare attitude target; with it on, it does not.
+TEST(AttitudeController, NoFeedForwardDropsTheTargetsRates) {
+  const model::Vehicle v = test_vehicle();
+  GeometricOptions plain;
+  plain.feed_forward = false;
+  plain.attitude_priority = false;
+  GeometricOptions full = plain;
+  full.feed_forward = true;
+  Reference bare;
+  bare.has_attitude = true;
+  bare.attitude = rot_x(0.6);
+  bare.thrust = v.hover_thrust();
+  Reference rich = bare;
+  rich.has_body_rates = true;
+  rich.omega_des = Vector3d(1.5, -0.5, 0.25);
+  rich.omega_dot_des = Vector3d(4.0, 2.0, -1.0);
+  model::State s;
+  s.R_WB = rot_x(0.5);
+  s.omega_B = Vector3d(0.3, -0.2, 0.1);
+  const AttitudeController off(v, {}, plain), on(v, {}, full);
+  EXPECT_EQ(off.compute(s, rich).moment_B, off.compute(s, bare).moment_B);
+  EXPECT_GT((on.compute(s, rich).moment_B - on.compute(s, bare).moment_B).norm(), 1e-4);
 }
 
 TEST(GeometricController, FreeFallHoldsTheCurrentThrustAxis) {
